@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(icedem VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Discrete element simulation of level ice acting on offshore structures")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ICEDEM_WERROR "Treat compiler warnings as errors" ON)
+option(ICEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ICEDEM_BUILD_TESTS "Build the test suite" ON)
+option(ICEDEM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_library(icedem_warnings INTERFACE)
+target_compile_options(icedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${ICEDEM_WERROR}>:-Werror>)
+if(ICEDEM_SANITIZE)
+  target_compile_options(icedem_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/version.hpp @ONLY)
+
+add_library(icedem_core STATIC
+  src/icedem/core/bonds.cpp
+  src/icedem/core/parallel.cpp
+  src/icedem/core/simulation.cpp
+  src/icedem/core/timestep.cpp
+  src/icedem/models/damping.cpp
+  src/icedem/neighbor/neighbor_list.cpp
+  src/icedem/geometry/revolved.cpp
+  src/icedem/geometry/mesh.cpp
+  src/icedem/io/stl.cpp
+  src/icedem/build/sheet.cpp
+  src/icedem/build/bonding.cpp
+  src/icedem/build/bench_sheet.cpp
+)
+target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
+                      PRIVATE icedem_warnings)
+
+add_executable(icedem
+  apps/icedem/main.cpp
+  apps/icedem/cmd_bench.cpp
+  apps/icedem/cmd_demo.cpp
+)
+target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
+
+if(ICEDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ICEDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

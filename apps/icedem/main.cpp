@@ -1,0 +1,40 @@
+// icedem: discrete element simulation of level ice acting on offshore structures.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "icedem/io/input_error.hpp"
+#include "icedem/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"icedem: discrete element simulation of level ice acting on offshore structures"};
+  app.set_version_flag("--version", std::string("icedem ") + icedem::version);
+  app.require_subcommand(1);
+  icedem::cli::Action run;
+  icedem::cli::add_bench_command(app, run);
+  icedem::cli::add_demo_command(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return icedem::cli::exit_bad_input;
+  }
+  try {
+    return run();
+  } catch (const icedem::InputError& e) {
+    std::cerr << "icedem: error: " << e.what() << "\n";
+    return icedem::cli::exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "icedem: error: " << e.what() << "\n";
+    return 1;
+  }
+}

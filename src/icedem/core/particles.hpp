@@ -1,0 +1,71 @@
+// Particle state in struct-of-arrays layout.
+//
+// Hot arrays (position, velocity, force, ...) are read by every loop of the step and are kept
+// apart, each contiguous, so that loops over particles stream through memory and vectorise. The
+// array index is the particle's slot in this store; `id` is its stable identity (kept distinct so
+// that particles may later be reordered or migrate between ranks without renaming them).
+#pragma once
+
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "icedem/core/quat.hpp"
+#include "icedem/core/vec3.hpp"
+
+namespace icedem {
+
+// Degrees of freedom that are held at their current (prescribed) velocity.
+namespace dof {
+inline constexpr std::uint8_t none = 0;
+inline constexpr std::uint8_t tx = 1, ty = 2, tz = 4;
+inline constexpr std::uint8_t rx = 8, ry = 16, rz = 32;
+inline constexpr std::uint8_t translation = tx | ty | tz;
+inline constexpr std::uint8_t rotation = rx | ry | rz;
+inline constexpr std::uint8_t all = translation | rotation;
+}  // namespace dof
+
+struct ParticleStore {
+  // hot: read or written every step
+  std::vector<Vec3> x;             // position [m]
+  std::vector<Vec3> v;             // velocity [m/s]
+  std::vector<Vec3> w;             // angular velocity [rad/s]
+  std::vector<Vec3> f;             // force [N]
+  std::vector<Vec3> t;             // torque [N m]
+  std::vector<Quat> q;             // orientation
+  std::vector<double> r;           // radius [m]
+  std::vector<double> inv_m;       // 1 / mass [1/kg]
+  std::vector<double> inv_i;       // 1 / moment of inertia [1/(kg m^2)] (solid sphere, isotropic)
+  std::vector<std::uint8_t> held;  // dof:: bit mask of held degrees of freedom
+  // cold: set at creation, read for output and diagnostics
+  std::vector<double> m;          // mass [kg]
+  std::vector<Vec3> x0;           // position at creation [m] (for displacement output)
+  std::vector<std::uint32_t> id;  // stable identity
+
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+
+  // Adds a solid sphere of radius r [m] and density rho [kg/m^3] at position p; returns its index.
+  std::uint32_t add(const Vec3& p, double radius, double density) {
+    const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+    const double inertia = 0.4 * mass * radius * radius;
+    const auto index = static_cast<std::uint32_t>(x.size());
+    x.push_back(p);
+    v.emplace_back();
+    w.emplace_back();
+    f.emplace_back();
+    t.emplace_back();
+    q.emplace_back();
+    r.push_back(radius);
+    inv_m.push_back(1.0 / mass);
+    inv_i.push_back(1.0 / inertia);
+    held.push_back(dof::none);
+    m.push_back(mass);
+    x0.push_back(p);
+    id.push_back(index);
+    return index;
+  }
+
+  [[nodiscard]] double inertia(std::size_t k) const { return 1.0 / inv_i[k]; }
+};
+
+}  // namespace icedem

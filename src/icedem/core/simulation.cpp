@@ -1,0 +1,371 @@
+#include "icedem/core/simulation.hpp"
+
+#include <omp.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "icedem/core/parallel.hpp"
+#include "icedem/core/timestep.hpp"
+
+namespace icedem {
+
+Simulation::Simulation(SimulationParams params) : params_(params) {
+  if (params_.threads > 0) omp_set_num_threads(params_.threads);
+  thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+}
+
+void Simulation::set_dt(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be positive");
+  dt_ = dt;
+}
+
+std::size_t Simulation::add_structure(Structure s) {
+  structures.push_back(std::move(s));
+  return structures.size() - 1;
+}
+
+void Simulation::prepare() {
+  const std::size_t n = particles.size();
+  bonds.build_adjacency(n);
+  if (params_.skin <= 0.0) {
+    double sum = 0.0;
+    for (double r : particles.r) sum += 2.0 * r;
+    params_.skin = n > 0 ? 0.1 * sum / static_cast<double>(n) : 1e-3;
+  }
+  neighbors.set_skin(params_.skin);
+  neighbors.build(particles);
+  for (auto& s : structures) s.slots.assign(n * static_cast<std::size_t>(s.max_hits()), WallSlot{});
+  block_sums_.assign(2 * ((n + reduction_block - 1) / reduction_block + 1), Vec3{});
+  for (auto& tb : thread_breaks_) tb.reserve(64);
+  if (dt_ <= 0.0) dt_ = auto_time_step(*this).dt;
+  compute_loads(0.0);  // loads at the initial state, with no increment of the stored springs
+  prepared_ = true;
+}
+
+void Simulation::step() {
+  if (!prepared_) prepare();
+  kick_drift();  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
+  for (auto& s : structures) s.position += s.velocity * dt_;
+  if (neighbors.needs_rebuild(particles)) neighbors.build(particles);
+  time_ += dt_;
+  ++step_;
+  compute_loads(dt_);  // bonds first: a bond broken now is a plain contact from the next step
+  kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2
+  check_finite();
+}
+
+void Simulation::compute_loads(double dt_increment) {
+  compute_bond_loads(dt_increment);
+  compute_contact_loads(dt_increment);
+  gather_pair_loads();
+  compute_structure_loads(dt_increment);
+}
+
+namespace {
+// Advances one held-aware velocity component set: held components keep their prescribed value.
+inline void add_masked(Vec3& v, const Vec3& dv, std::uint8_t held, std::uint8_t bx) {
+  if (!(held & bx)) v.x += dv.x;
+  if (!(held & (bx << 1))) v.y += dv.y;
+  if (!(held & (bx << 2))) v.z += dv.z;
+}
+}  // namespace
+
+void Simulation::kick_drift() {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const double h = 0.5 * dt_, dt = dt_;
+  const Vec3 g = params_.gravity;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+  for (std::size_t p = 0; p < n; ++p) {
+    add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
+    add_masked(ps.w[p], ps.t[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+    ps.x[p] += ps.v[p] * dt;
+    ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
+  }
+}
+
+void Simulation::kick() {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const double h = 0.5 * dt_;
+  const Vec3 g = params_.gravity;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+  for (std::size_t p = 0; p < n; ++p) {
+    add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
+    add_masked(ps.w[p], ps.t[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+  }
+}
+
+void Simulation::compute_bond_loads(double dt) {
+  const ParticleStore& ps = particles;
+  BondStore& bs = bonds;
+  const ParallelBondLaw law = params_.bond;
+  const std::size_t nb = bs.size();
+  const double now = time_;
+  const std::uint64_t step = step_;
+  bool any_break = false;
+#pragma omp parallel for schedule(static) reduction(|| : any_break) if (nb >= parallel_min_items())
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (bs.state[b] != BondState::intact) continue;
+    const std::uint32_t i = bs.i[b], j = bs.j[b];
+    const Vec3 d = ps.x[j] - ps.x[i];
+    const double dist = norm(d);
+    const Vec3 n = d / dist;
+    const double overlap = ps.r[i] + ps.r[j] - dist;
+    const Vec3 c = ps.x[i] + n * (ps.r[i] - 0.5 * overlap);  // bond centre, mid-gap
+    const Vec3 ci = c - ps.x[i], cj = c - ps.x[j];
+    const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
+    const Vec3 dw = ps.w[j] - ps.w[i];
+    const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
+    const double m_eff = 1.0 / (ps.inv_m[i] + ps.inv_m[j]);
+    const double i_eff = 1.0 / (ps.inv_i[i] + ps.inv_i[j]);
+    BondElasticState s{bs.fn[b], bs.fs[b], bs.mn[b], bs.ms[b]};
+    const BondLoads loads = law.update(n, vrel, dw, spin, bs.radius[b], m_eff, i_eff, dt, s);
+    BreakMode mode{};
+    if (law.fails(loads, mode)) {
+      bs.state[b] = BondState::broken;
+      bs.fn[b] = 0.0;
+      bs.fs[b] = bs.ms[b] = Vec3{};
+      bs.mn[b] = 0.0;
+      bs.force_i[b] = bs.moment_i[b] = bs.moment_j[b] = Vec3{};
+      thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
+          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, c, loads.sigma,
+           loads.tau});
+      any_break = true;
+      continue;
+    }
+    bs.fn[b] = s.fn;
+    bs.fs[b] = s.fs;
+    bs.mn[b] = s.mn;
+    bs.ms[b] = s.ms;
+    const Vec3 fj = loads.force_j;
+    bs.force_i[b] = -fj;
+    bs.moment_j[b] = loads.moment_j + cross(cj, fj);
+    bs.moment_i[b] = -loads.moment_j - cross(ci, fj);
+  }
+  if (any_break) {
+    // thread-count independent order: by bond index
+    const std::size_t first = breaks.size();
+    for (auto& tb : thread_breaks_) {
+      breaks.insert(breaks.end(), tb.begin(), tb.end());
+      tb.clear();
+    }
+    std::sort(breaks.begin() + static_cast<std::ptrdiff_t>(first), breaks.end(),
+              [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
+  }
+}
+
+void Simulation::compute_contact_loads(double dt) {
+  const ParticleStore& ps = particles;
+  NeighborList& nl = neighbors;
+  const LinearContactLaw law = params_.contact;
+  const std::size_t np = nl.size();
+#pragma omp parallel for schedule(static) if (np >= parallel_min_items())
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = nl.pi[k], j = nl.pj[k];
+    const Vec3 d = ps.x[j] - ps.x[i];
+    const double reach = ps.r[i] + ps.r[j];
+    const double dist2 = norm2(d);
+    if (dist2 >= reach * reach) {
+      if (nl.touching[k]) {
+        nl.touching[k] = 0;
+        nl.xi[k] = Vec3{};  // contact lost: its tangential history goes with it
+      }
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = d / dist;
+    const double overlap = reach - dist;
+    const Vec3 ci = n * (ps.r[i] - 0.5 * overlap);
+    const Vec3 cj = ci - d;
+    const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
+    const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
+    const double m_eff = 1.0 / (ps.inv_m[i] + ps.inv_m[j]);
+    const Vec3 fj = law.force(n, overlap, vrel, spin, m_eff, dt, nl.xi[k]);
+    nl.touching[k] = 1;
+    nl.force_i[k] = -fj;
+    nl.moment_i[k] = -cross(ci, fj);
+    nl.moment_j[k] = cross(cj, fj);
+  }
+}
+
+void Simulation::gather_pair_loads() {
+  ParticleStore& ps = particles;
+  const BondStore& bs = bonds;
+  const NeighborList& nl = neighbors;
+  const std::size_t n = ps.size();
+  const Vec3* fa = applied_force.size() == n ? applied_force.data() : nullptr;
+  const Vec3* ta = applied_torque.size() == n ? applied_torque.data() : nullptr;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+  for (std::size_t p = 0; p < n; ++p) {
+    Vec3 f = fa ? fa[p] : Vec3{};
+    Vec3 t = ta ? ta[p] : Vec3{};
+    for (std::uint32_t e = bs.adj_start[p]; e < bs.adj_start[p + 1]; ++e) {
+      const std::uint32_t entry = bs.adj[e], b = entry >> 1;
+      if (bs.state[b] != BondState::intact) continue;
+      if (entry & 1u) {
+        f -= bs.force_i[b];
+        t += bs.moment_j[b];
+      } else {
+        f += bs.force_i[b];
+        t += bs.moment_i[b];
+      }
+    }
+    for (std::uint32_t k = nl.start[p]; k < nl.start[p + 1]; ++k) {
+      if (!nl.touching[k]) continue;
+      f += nl.force_i[k];
+      t += nl.moment_i[k];
+    }
+    for (std::uint32_t e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e) {
+      const std::uint32_t k = nl.by_j[e];
+      if (!nl.touching[k]) continue;
+      f -= nl.force_i[k];
+      t += nl.moment_j[k];
+    }
+    ps.f[p] = f;
+    ps.t[p] = t;
+  }
+}
+
+void Simulation::compute_structure_loads(double dt) {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const std::size_t nblocks = (n + reduction_block - 1) / reduction_block;
+  for (auto& s : structures) {
+    std::visit(
+        [&](const auto& shape) {
+          constexpr int K = std::decay_t<decltype(shape)>::max_hits;
+          const Aabb box = shape.bounds();
+          const Vec3 origin = s.position, vwall = s.velocity;
+          const LinearContactLaw law = s.contact;
+          WallSlot* slots = s.slots.data();
+          Vec3* sums = block_sums_.data();
+          std::uint64_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching) if (n >= parallel_min_items())
+          for (std::size_t blk = 0; blk < nblocks; ++blk) {
+            Vec3 bf, bm;
+            const std::size_t end = std::min(n, (blk + 1) * reduction_block);
+            for (std::size_t p = blk * reduction_block; p < end; ++p) {
+              WallSlot* mine = slots + p * K;
+              const Vec3 local = ps.x[p] - origin;
+              WallHit hits[K];
+              const int nh = box.near(local, ps.r[p]) ? shape.contacts(local, ps.r[p], hits) : 0;
+              WallSlot next[K];
+              for (int h = 0; h < nh; ++h) {
+                next[h].feature = hits[h].feature;
+                for (int o = 0; o < K; ++o) {
+                  if (mine[o].feature == hits[h].feature) next[h].xi = mine[o].xi;
+                }
+                const Vec3 cp = hits[h].point + origin;
+                const Vec3 arm = cp - ps.x[p];
+                const Vec3 vrel = ps.v[p] + cross(ps.w[p], arm) - vwall;
+                const Vec3 fp =
+                    law.force(hits[h].normal, hits[h].overlap, vrel, 0.0, ps.m[p], dt, next[h].xi);
+                ps.f[p] += fp;
+                ps.t[p] += cross(arm, fp);
+                bf -= fp;
+                bm -= cross(hits[h].point, fp);
+              }
+              for (int h = 0; h < K; ++h) mine[h] = h < nh ? next[h] : WallSlot{};
+              touching += static_cast<std::uint64_t>(nh);
+            }
+            sums[2 * blk] = bf;
+            sums[2 * blk + 1] = bm;
+          }
+          s.force = s.moment = Vec3{};
+          for (std::size_t blk = 0; blk < nblocks; ++blk) {
+            s.force += sums[2 * blk];
+            s.moment += sums[2 * blk + 1];
+          }
+          s.contacts = touching;
+        },
+        s.shape);
+  }
+}
+
+void Simulation::check_finite() const {
+  const ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(|| : bad) if (n >= parallel_min_items())
+  for (std::size_t p = 0; p < n; ++p) {
+    const double s = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
+                     ps.w[p].x + ps.w[p].y + ps.w[p].z;
+    bad = bad || !std::isfinite(s);
+  }
+  if (!bad) return;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (is_finite(ps.x[p]) && is_finite(ps.v[p]) && is_finite(ps.w[p])) continue;
+    throw NonFiniteState(
+        fmt::format("non-finite state at step {} (t = {:.6g} s), particle {}: the time step "
+                    "{:.3g} s is probably too large; try {:.3g} s",
+                    step_, time_, ps.id[p], dt_, 0.5 * auto_time_step(*this).dt),
+        step_, ps.id[p]);
+  }
+}
+
+Energies Simulation::energies() const {
+  const ParticleStore& ps = particles;
+  Energies e;
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    e.kinetic += 0.5 * ps.m[p] * norm2(ps.v[p]) + 0.5 * ps.inertia(p) * norm2(ps.w[p]);
+    e.gravity -= ps.m[p] * dot(params_.gravity, ps.x[p]);
+  }
+  const ParallelBondLaw& law = params_.bond;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.state[b] != BondState::intact) continue;
+    const BondSection sec = BondSection::of(bonds.radius[b]);
+    const double k_bend = law.kn / sec.area * sec.inertia;
+    const double k_twist = law.ks / sec.area * sec.polar;
+    e.bond += 0.5 * bonds.fn[b] * bonds.fn[b] / law.kn + 0.5 * norm2(bonds.fs[b]) / law.ks +
+              0.5 * bonds.mn[b] * bonds.mn[b] / k_twist + 0.5 * norm2(bonds.ms[b]) / k_bend;
+  }
+  const LinearContactLaw& c = params_.contact;
+  for (std::size_t k = 0; k < neighbors.size(); ++k) {
+    if (!neighbors.touching[k]) continue;
+    const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+    const double overlap = ps.r[i] + ps.r[j] - norm(ps.x[j] - ps.x[i]);
+    if (overlap > 0.0) e.contact += 0.5 * c.kn * overlap * overlap;
+    e.contact += 0.5 * c.ks * norm2(neighbors.xi[k]);
+  }
+  return e;
+}
+
+Vec3 Simulation::linear_momentum() const {
+  Vec3 p;
+  for (std::size_t k = 0; k < particles.size(); ++k) p += particles.m[k] * particles.v[k];
+  return p;
+}
+
+Vec3 Simulation::angular_momentum() const {
+  Vec3 l;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    l += particles.m[k] * cross(particles.x[k], particles.v[k]) +
+         particles.inertia(k) * particles.w[k];
+  }
+  return l;
+}
+
+std::uint64_t Simulation::state_hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double d) {
+    std::uint64_t bits;
+    static_assert(sizeof bits == sizeof d);
+    std::memcpy(&bits, &d, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    for (int k = 0; k < 3; ++k) mix(particles.x[p][k]);
+    for (int k = 0; k < 3; ++k) mix(particles.v[p][k]);
+  }
+  return h;
+}
+
+}  // namespace icedem

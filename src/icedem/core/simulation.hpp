@@ -1,0 +1,104 @@
+// The simulation: particle, bond and contact state, the structures, and one velocity-Verlet step.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "icedem/core/bonds.hpp"
+#include "icedem/core/particles.hpp"
+#include "icedem/geometry/structure.hpp"
+#include "icedem/models/linear_contact.hpp"
+#include "icedem/models/parallel_bond.hpp"
+#include "icedem/neighbor/neighbor_list.hpp"
+
+namespace icedem {
+
+struct SimulationParams {
+  Vec3 gravity{0.0, 0.0, -9.81};  // [m/s^2]
+  LinearContactLaw contact;       // particle-particle contact
+  ParallelBondLaw bond;           // parallel bonds
+  double skin = 0.0;              // Verlet skin [m]; 0: a tenth of the mean particle diameter
+  int threads = 0;                // OpenMP threads; 0: the OpenMP default
+};
+
+// Thrown when a position, velocity or load stops being finite.
+class NonFiniteState : public std::runtime_error {
+ public:
+  NonFiniteState(const std::string& what, std::uint64_t step, std::uint32_t particle)
+      : std::runtime_error(what), step_(step), particle_(particle) {}
+  [[nodiscard]] std::uint64_t step() const { return step_; }
+  [[nodiscard]] std::uint32_t particle() const { return particle_; }
+
+ private:
+  std::uint64_t step_;
+  std::uint32_t particle_;
+};
+
+struct Energies {
+  double kinetic = 0.0;  // translational + rotational [J]
+  double gravity = 0.0;  // potential energy in the gravity field, zero at z = 0 [J]
+  double bond = 0.0;     // elastic energy stored in intact bonds [J]
+  double contact = 0.0;  // elastic energy in particle contact springs [J]
+  [[nodiscard]] double total() const { return kinetic + gravity + bond + contact; }
+};
+
+class Simulation {
+ public:
+  ParticleStore particles;
+  BondStore bonds;
+  NeighborList neighbors;
+  std::vector<Structure> structures;
+  std::vector<BondBreak> breaks;  // every bond failure so far, in time order
+  // Constant external loads per particle (empty, or one entry per particle) [N], [N m].
+  std::vector<Vec3> applied_force, applied_torque;
+
+  explicit Simulation(SimulationParams params);
+
+  [[nodiscard]] const SimulationParams& params() const { return params_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const { return step_; }
+  [[nodiscard]] double dt() const { return dt_; }
+  void set_dt(double dt);
+
+  std::size_t add_structure(Structure s);
+
+  // Builds adjacency, neighbour list and the loads at the initial state. Call once after the
+  // particles, bonds and structures are in place, and before step().
+  void prepare();
+
+  // Advances by one step of dt().
+  void step();
+
+  [[nodiscard]] Energies energies() const;
+  [[nodiscard]] Vec3 linear_momentum() const;
+  [[nodiscard]] Vec3 angular_momentum() const;  // about the origin
+  // FNV-1a hash of positions and velocities (bit patterns), for determinism checks.
+  [[nodiscard]] std::uint64_t state_hash() const;
+
+ private:
+  void kick_drift();
+  void compute_loads(double dt_increment);
+  void compute_bond_loads(double dt_increment);
+  void compute_contact_loads(double dt_increment);
+  void gather_pair_loads();
+  void compute_structure_loads(double dt_increment);
+  void kick();
+  void check_finite() const;
+
+  SimulationParams params_;
+  double time_ = 0.0;
+  double dt_ = 0.0;
+  std::uint64_t step_ = 0;
+  bool prepared_ = false;
+  // scratch reused every step (no allocation while stepping)
+  std::vector<std::vector<BondBreak>> thread_breaks_;
+  std::vector<Vec3> block_sums_;
+};
+
+// Number of particles summed together before block sums are added in order: sums over particles
+// do not depend on how the blocks are spread over threads.
+inline constexpr std::size_t reduction_block = 512;
+
+}  // namespace icedem

@@ -1,0 +1,101 @@
+#include "icedem/geometry/revolved.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace icedem {
+
+Revolved::Revolved(std::vector<ProfilePoint> profile) : profile_(std::move(profile)) {
+  if (profile_.size() < 3) throw std::invalid_argument("a revolved profile needs three points");
+  double rmax = 0.0, zlo = profile_.front().z, zhi = profile_.front().z;
+  for (const auto& p : profile_) {
+    if (!(p.r >= 0.0) || !std::isfinite(p.z)) {
+      throw std::invalid_argument("revolved profile points need r >= 0 and finite z");
+    }
+    rmax = std::max(rmax, p.r);
+    zlo = std::min(zlo, p.z);
+    zhi = std::max(zhi, p.z);
+  }
+  if (profile_.front().r != 0.0 || profile_.back().r != 0.0) {
+    throw std::invalid_argument("a revolved profile starts and ends on the axis");
+  }
+  bounds_ = {{-rmax, -rmax, zlo}, {rmax, rmax, zhi}};
+}
+
+Revolved Revolved::cylinder(double diameter, double z_bottom, double z_top) {
+  if (!(diameter > 0.0) || !(z_top > z_bottom)) {
+    throw std::invalid_argument("a cylinder needs a positive diameter and height");
+  }
+  const double r = 0.5 * diameter;
+  return Revolved({{0.0, z_bottom}, {r, z_bottom}, {r, z_top}, {0.0, z_top}});
+}
+
+Revolved Revolved::cone(double waterline_diameter, double angle_deg, double top_diameter,
+                        double height, double z_waterline) {
+  if (!(waterline_diameter > 0.0) || !(top_diameter > 0.0) || !(height > 0.0)) {
+    throw std::invalid_argument("cone diameters and height must be positive");
+  }
+  if (!(angle_deg > 0.0 && angle_deg < 90.0)) {
+    throw std::invalid_argument("cone angle must lie strictly between 0 and 90 degrees");
+  }
+  if (!(top_diameter < waterline_diameter)) {
+    throw std::invalid_argument("cone top diameter must be smaller than its waterline diameter");
+  }
+  const double tan_a = std::tan(angle_deg * std::numbers::pi / 180.0);
+  const double rw = 0.5 * waterline_diameter, rt = 0.5 * top_diameter;
+  const double z_top = z_waterline + (rw - rt) * tan_a;
+  const double z_bottom = z_top - height;
+  if (z_bottom > z_waterline) {
+    throw std::invalid_argument("cone does not reach down to the waterline: increase its height");
+  }
+  const double rb = rt + height / tan_a;
+  return Revolved({{0.0, z_bottom}, {rb, z_bottom}, {rt, z_top}, {0.0, z_top}});
+}
+
+int Revolved::contacts(const Vec3& c, double r, WallHit* out) const {
+  const double rho = std::sqrt(c.x * c.x + c.y * c.y);
+  const double pr = rho, pz = c.z;
+  // closest point on the profile (axis segment excluded) and inside test, in the (r, z) plane
+  double best = std::numeric_limits<double>::infinity();
+  double qr = 0.0, qz = 0.0, nr = 0.0, nz = 0.0;
+  bool inside = true;  // convex polygon: inside iff on the inner side of every edge
+  const std::size_t m = profile_.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const ProfilePoint a = profile_[k], b = profile_[(k + 1) % m];
+    const double dr = b.r - a.r, dz = b.z - a.z;
+    const double len2 = dr * dr + dz * dz;
+    if (len2 == 0.0) continue;
+    const double len = std::sqrt(len2);
+    const double onr = dz / len, onz = -dr / len;  // outward normal of a CCW edge
+    if ((pr - a.r) * onr + (pz - a.z) * onz > 0.0) inside = false;
+    if (k + 1 == m) continue;  // the closing edge runs along the axis: not a surface
+    const double s = std::clamp(((pr - a.r) * dr + (pz - a.z) * dz) / len2, 0.0, 1.0);
+    const double cr = a.r + s * dr, cz = a.z + s * dz;
+    const double d2 = (pr - cr) * (pr - cr) + (pz - cz) * (pz - cz);
+    if (d2 < best) {
+      best = d2;
+      qr = cr;
+      qz = cz;
+      nr = onr;
+      nz = onz;
+    }
+  }
+  const double dist = std::sqrt(best);
+  if (!inside && dist >= r) return 0;
+  double n2r = nr, n2z = nz;  // normal from the surface towards the centre, in (r, z)
+  if (dist > 1e-12 * (1.0 + r)) {
+    const double sgn = inside ? -1.0 : 1.0;
+    n2r = sgn * (pr - qr) / dist;
+    n2z = sgn * (pz - qz) / dist;
+  }
+  const double er_x = rho > 0.0 ? c.x / rho : 1.0, er_y = rho > 0.0 ? c.y / rho : 0.0;
+  out[0].point = {qr * er_x, qr * er_y, qz};
+  out[0].normal = {n2r * er_x, n2r * er_y, n2z};
+  out[0].overlap = inside ? r + dist : r - dist;
+  out[0].feature = 0;
+  return 1;
+}
+
+}  // namespace icedem

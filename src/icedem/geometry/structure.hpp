@@ -1,0 +1,42 @@
+// A structure the particles push on: a shape, its prescribed motion, its contact law, and the
+// load the particles exert on it.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "icedem/geometry/mesh.hpp"
+#include "icedem/geometry/plane.hpp"
+#include "icedem/geometry/revolved.hpp"
+#include "icedem/models/linear_contact.hpp"
+
+namespace icedem {
+
+using Shape = std::variant<Plane, Revolved, TriangleMesh>;
+
+// Contact history of one particle-structure contact slot.
+struct WallSlot {
+  std::int32_t feature = -1;  // -1: empty
+  Vec3 xi;                    // tangential spring displacement [m]
+};
+
+struct Structure {
+  std::string name;
+  Shape shape;
+  Vec3 position;             // current position of the shape's local origin [m]
+  Vec3 velocity;             // prescribed translational velocity [m/s]
+  LinearContactLaw contact;  // particle-structure contact law
+  // load exerted by the particles during the last step
+  Vec3 force;                  // [N]
+  Vec3 moment;                 // about `position` [N m]
+  std::uint64_t contacts = 0;  // number of particle contacts in the last step
+  // per-particle contact history: slots [p * max_hits, (p + 1) * max_hits)
+  std::vector<WallSlot> slots;
+
+  [[nodiscard]] int max_hits() const {
+    return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::max_hits; }, shape);
+  }
+};
+
+}  // namespace icedem

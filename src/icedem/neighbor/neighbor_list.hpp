@@ -1,0 +1,60 @@
+// Candidate contact pairs from a cell grid with a Verlet skin.
+//
+// Pairs (i < j) whose gap is below the skin are listed, sorted by (i, j), in CSR form by i, and
+// transposed by j so that a per-particle gather can sum pair outputs in a fixed order. The list
+// is rebuilt only when some particle has moved more than half the skin since the last build;
+// the tangential history of every pair that is in both the old and the new list survives.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "icedem/core/particles.hpp"
+#include "icedem/core/vec3.hpp"
+
+namespace icedem {
+
+class NeighborList {
+ public:
+  // pair data, index k
+  std::vector<std::uint32_t> pi, pj;     // particle indices, pi[k] < pj[k]
+  std::vector<Vec3> xi;                  // tangential spring displacement (contact history) [m]
+  std::vector<std::uint8_t> touching;    // 1 when the pair overlapped in the last load evaluation
+  std::vector<Vec3> force_i;             // force on pi[k] this step (pj[k] gets the opposite) [N]
+  std::vector<Vec3> moment_i, moment_j;  // moments on pi[k] and pj[k] this step [N m]
+  // CSR by i: pairs of particle p as first member are [start[p], start[p+1])
+  std::vector<std::uint32_t> start;
+  // by j: pair indices by_j[by_j_start[p] .. by_j_start[p+1]) have pj == p, ascending
+  std::vector<std::uint32_t> by_j_start, by_j;
+
+  void set_skin(double skin) { skin_ = skin; }
+  [[nodiscard]] double skin() const { return skin_; }
+  [[nodiscard]] std::size_t size() const { return pi.size(); }
+  [[nodiscard]] std::uint64_t builds() const { return builds_; }
+
+  // Largest squared displacement of any particle since the last build (parallel, exact).
+  [[nodiscard]] double max_displacement2(const ParticleStore& ps) const;
+  [[nodiscard]] bool needs_rebuild(const ParticleStore& ps) const;
+
+  // Rebuilds the pair list for the particles' current positions, keeping contact history.
+  void build(const ParticleStore& ps);
+
+ private:
+  void bin_particles(const ParticleStore& ps);
+  template <typename Visit>
+  void for_each_candidate(const ParticleStore& ps, std::uint32_t i, Visit&& visit) const;
+
+  double skin_ = 0.0;
+  std::uint64_t builds_ = 0;
+  std::vector<Vec3> x_at_build_;
+  // cell grid (scratch, reused across builds)
+  Vec3 origin_;
+  double cell_ = 1.0;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, count_;
+  // previous list, for carrying history (scratch)
+  std::vector<std::uint32_t> old_start_, old_pj_;
+  std::vector<Vec3> old_xi_;
+};
+
+}  // namespace icedem

@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(icedem_tests
+  unit/test_vec_quat.cpp
+  unit/test_neighbor_list.cpp
+  unit/test_geometry.cpp
+  unit/test_mesh.cpp
+  unit/test_stl.cpp
+  unit/test_timestep.cpp
+  physics/test_contact.cpp
+  physics/test_bond.cpp
+  physics/test_conservation.cpp
+)
+target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(icedem_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
+gtest_discover_tests(icedem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_test(NAME cli.version COMMAND icedem --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "icedem [0-9]+\\.[0-9]+")
+add_test(NAME cli.help COMMAND icedem --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "bench.*demo|demo.*bench")
+add_test(NAME cli.bench_help COMMAND icedem bench --help)
+set_tests_properties(cli.bench_help PROPERTIES PASS_REGULAR_EXPRESSION "--nx")
+add_test(NAME cli.demo_help COMMAND icedem demo --help)
+set_tests_properties(cli.demo_help PROPERTIES PASS_REGULAR_EXPRESSION "--duration")
+add_test(NAME cli.bad_option_exit_2
+         COMMAND sh -c "\"$1\" bench --nx -5; test $? -eq 2" sh $<TARGET_FILE:icedem>)
+add_test(NAME cli.bench_json COMMAND icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
+set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"particle_steps_per_s\".*\"state_hash\"")

@@ -1,0 +1,170 @@
+// Parallel bond against closed-form answers: strength in tension, bending, twist; the sign of
+// the normal force in the failure criterion; a bonded cantilever.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "icedem/models/parallel_bond.hpp"
+#include "support.hpp"
+
+using namespace icedem;
+using namespace icedem::testing;
+
+namespace {
+constexpr double kKn = 2.5e6, kKs = 2.5e5, kSigma = 0.16e6;
+constexpr double kR = 0.5 * kD;
+
+SimulationParams bond_params(double sigma = kSigma, double tau = kSigma) {
+  SimulationParams p = no_gravity();
+  p.contact = {kKn, kKs, 0.2, 0.0};
+  p.bond = {kKn, kKs, sigma, tau, 0.0};
+  return p;
+}
+
+// Two bonded spheres with every degree of freedom held at prescribed velocities.
+std::unique_ptr<Simulation> driven_pair(const SimulationParams& prm) {
+  auto sim = two_spheres(prm, kD, true);
+  sim->particles.held[0] = sim->particles.held[1] = dof::all;
+  sim->set_dt(1e-6);
+  return sim;
+}
+
+void run_until_break(Simulation& sim, int max_steps) {
+  sim.prepare();
+  for (int s = 0; s < max_steps && sim.breaks.empty(); ++s) sim.step();
+}
+}  // namespace
+
+TEST(Bond, PulledApartBreaksAtSigmaTimesArea) {
+  auto sim = driven_pair(bond_params());
+  sim->particles.v[1] = {1e-3, 0.0, 0.0};  // 1 nm per step: 2e-5 of the break force per step
+  double last_fn = 0.0;
+  sim->prepare();
+  for (int s = 0; s < 200000 && sim->breaks.empty(); ++s) {
+    sim->step();
+    if (sim->breaks.empty()) last_fn = sim->bonds.fn[0];
+  }
+  ASSERT_EQ(sim->breaks.size(), 1u);
+  const double a = std::numbers::pi * kR * kR;
+  EXPECT_NEAR(last_fn, kSigma * a, 0.005 * kSigma * a);  // tolerance 0.5 %
+  EXPECT_NEAR(sim->breaks[0].sigma, kSigma, 0.005 * kSigma);
+  EXPECT_EQ(sim->breaks[0].mode, BreakMode::tension);
+  EXPECT_NEAR(sim->breaks[0].location.x, kR, 1e-4);  // mid-gap
+  // elastic: Fn = Kn x elongation before failure (tolerance 0.5 %)
+  EXPECT_NEAR(last_fn / kKn, sim->particles.x[1].x - kD, 0.005 * last_fn / kKn);
+  EXPECT_EQ(sim->bonds.state[0], BondState::broken);
+}
+
+TEST(Bond, PureBendingBreaksAtSigmaITimesOverR) {
+  auto sim = driven_pair(bond_params());
+  // opposite spins about y leave the bond centre at rest: pure bending, dtheta = 2 w dt
+  sim->particles.w[0] = {0.0, -0.05, 0.0};
+  sim->particles.w[1] = {0.0, 0.05, 0.0};
+  double last_m = 0.0;
+  sim->prepare();
+  for (int s = 0; s < 400000 && sim->breaks.empty(); ++s) {
+    sim->step();
+    if (sim->breaks.empty()) last_m = norm(sim->bonds.ms[0]);
+  }
+  ASSERT_EQ(sim->breaks.size(), 1u);
+  const double inertia = std::numbers::pi * std::pow(kR, 4) / 4.0;
+  EXPECT_NEAR(last_m, kSigma * inertia / kR, 0.005 * kSigma * inertia / kR);  // 0.5 %
+  EXPECT_EQ(sim->breaks[0].mode, BreakMode::tension);
+  EXPECT_NEAR(std::fabs(sim->bonds.fn[0]), 0.0, 1e-12);
+}
+
+TEST(Bond, PureTwistBreaksInShearAtTauJOverR) {
+  auto sim = driven_pair(bond_params(1e30, kSigma));
+  sim->particles.w[0] = {-0.05, 0.0, 0.0};
+  sim->particles.w[1] = {0.05, 0.0, 0.0};
+  double last_m = 0.0;
+  sim->prepare();
+  for (int s = 0; s < 800000 && sim->breaks.empty(); ++s) {
+    sim->step();
+    if (sim->breaks.empty()) last_m = std::fabs(sim->bonds.mn[0]);
+  }
+  ASSERT_EQ(sim->breaks.size(), 1u);
+  const double polar = std::numbers::pi * std::pow(kR, 4) / 2.0;
+  EXPECT_NEAR(last_m, kSigma * polar / kR, 0.005 * kSigma * polar / kR);
+  EXPECT_EQ(sim->breaks[0].mode, BreakMode::shear);
+}
+
+TEST(Bond, CompressionRaisesTheBendingStrength) {
+  // Potyondy & Cundall: sigma = Fn/A + |Ms| R / I with Fn tension positive, so a compressed bond
+  // breaks at a larger moment, (sigma_c - Fn/A) I / R. (The paper's Eq. 1 has the sign reversed.)
+  auto sim = driven_pair(bond_params());
+  sim->prepare();
+  sim->particles.v[1] = {-1e-3, 0.0, 0.0};
+  for (int s = 0; s < 20000; ++s) sim->step();  // 20 um of compression
+  sim->particles.v[1] = {};
+  const double fn = sim->bonds.fn[0];
+  ASSERT_LT(fn, -40.0);
+  sim->particles.w[0] = {0.0, -0.05, 0.0};
+  sim->particles.w[1] = {0.0, 0.05, 0.0};
+  double last_m = 0.0;
+  for (int s = 0; s < 800000 && sim->breaks.empty(); ++s) {
+    sim->step();
+    if (sim->breaks.empty()) last_m = norm(sim->bonds.ms[0]);
+  }
+  ASSERT_EQ(sim->breaks.size(), 1u);
+  const double a = std::numbers::pi * kR * kR, inertia = a * kR * kR / 4.0;
+  const double expected = (kSigma - fn / a) * inertia / kR;
+  EXPECT_NEAR(last_m, expected, 0.005 * expected);
+  EXPECT_GT(last_m, 1.3 * kSigma * inertia / kR);
+}
+
+TEST(Bond, BrokenPairFallsBackToFrictionalContact) {
+  auto sim = driven_pair(bond_params());
+  sim->particles.v[1] = {1e-2, 0.0, 0.0};
+  run_until_break(*sim, 100000);
+  ASSERT_EQ(sim->breaks.size(), 1u);
+  // push the pair together again: only the no-tension contact acts
+  sim->particles.v[1] = {-1e-2, 0.0, 0.0};
+  double max_pull = 0.0;  // force on particle 1 towards particle 0 (tension)
+  for (int s = 0; s < 20000; ++s) {
+    sim->step();
+    max_pull = std::max(max_pull, -sim->particles.f[1].x);
+  }
+  EXPECT_GT(sim->particles.f[1].x, 0.0);  // compressed: pushed back
+  EXPECT_NEAR(sim->particles.f[1].x, kKn * (kD - sim->particles.x[1].x), 1e-6);
+  EXPECT_EQ(max_pull, 0.0);  // never pulled
+}
+
+TEST(Bond, CantileverTipDeflectionMatchesDiscreteBeam) {
+  // A straight chain of N + 1 bonded spheres clamped at particle 0, tip load P at particle N.
+  // Each bond carries the shear P and, at its centre, the moment P (N - k - 1/2) L0, so
+  //   theta_{k+1} - theta_k = P L0 (N - k - 1/2) / kb,   kb = Kn Rb^2 / 4
+  //   u_{k+1} - u_k = P / Ks + L0 (theta_k + theta_{k+1}) / 2.
+  constexpr int n = 10;
+  constexpr double p_load = 0.02;  // [N], small: deflection well below 1e-3 of the length
+  SimulationParams prm = bond_params(1e30, 1e30);
+  prm.bond.zeta = 0.7;  // bond dashpot to reach the static state
+  Simulation sim(prm);
+  for (int k = 0; k <= n; ++k) sim.particles.add({k * kD, 0.0, 0.0}, kR, kRho);
+  for (int k = 0; k < n; ++k) sim.bonds.add(k, k + 1, kR);
+  sim.particles.held[0] = dof::all;
+  sim.applied_force.assign(n + 1, Vec3{});
+  sim.applied_force[n] = {0.0, 0.0, -p_load};
+  sim.prepare();
+  // The dashpot damps the local modes quickly, the slow first bending mode (about 23 Hz) only
+  // lightly: average the tip position over the second half of 400,000 steps (~200 periods).
+  double tip_sum = 0.0;
+  int samples = 0;
+  for (int s = 0; s < 400000; ++s) {
+    sim.step();
+    if (s >= 200000) {
+      tip_sum -= sim.particles.x[n].z;
+      ++samples;
+    }
+  }
+  double theta = 0.0, u = 0.0;
+  const double kb = kKn * kR * kR / 4.0;
+  for (int k = 0; k < n; ++k) {
+    const double next = theta + p_load * kD * (n - k - 0.5) / kb;
+    u += p_load / kKs + kD * (theta + next) / 2.0;
+    theta = next;
+  }
+  const double tip = tip_sum / samples;
+  EXPECT_NEAR(tip, u, 0.02 * u);  // tolerance 2 %
+}

@@ -1,0 +1,131 @@
+// Energy and momentum conservation, and independence of the result from the thread count.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+
+#include "icedem/build/bonding.hpp"
+#include "icedem/build/sheet.hpp"
+#include "icedem/core/parallel.hpp"
+#include "icedem/core/timestep.hpp"
+#include "icedem/models/damping.hpp"
+#include "support.hpp"
+
+using namespace icedem;
+using namespace icedem::testing;
+
+namespace {
+// A free 6 x 6 x 2 bonded block with random translational and angular velocities.
+std::unique_ptr<Simulation> free_cluster(double spacing, double bond_zeta, double mu) {
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, 2.5e5, mu, 0.0};
+  prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, bond_zeta};
+  auto sim = std::make_unique<Simulation>(prm);
+  SheetSpec s;
+  s.length = 6 * spacing;
+  s.width = 6 * spacing;
+  s.diameter = spacing;
+  s.thickness = 2 * spacing;
+  ParticleStore lattice;
+  make_sheet(s, lattice);
+  for (const Vec3& x : lattice.x) sim->particles.add(x, 0.5 * kD, kRho);
+  bond_touching_pairs(sim->particles, sim->bonds, 1.01 * (spacing - kD) + 1e-9);
+  std::mt19937_64 gen(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t p = 0; p < sim->particles.size(); ++p) {
+    sim->particles.v[p] = Vec3{u(gen), u(gen), u(gen)} * 5e-3;
+    sim->particles.w[p] = Vec3{u(gen), u(gen), u(gen)} * 0.3;
+  }
+  return sim;
+}
+}  // namespace
+
+TEST(Conservation, UndampedBondedLatticeConservesEnergy) {
+  // spacing 1.001 D: bonds only, the contact springs never engage
+  auto sim = free_cluster(1.001 * kD, 0.0, 0.5);
+  ASSERT_EQ(sim->bonds.size(), 2u * (5 * 6 * 2) + 36u);
+  sim->prepare();
+  // Velocity Verlet keeps the energy error bounded, of order (omega dt)^2: at a twentieth of the
+  // critical step (about 2e-6 s here) it is a few 1e-4; at 1e-5 s it would be 0.75 %.
+  sim->set_dt(auto_time_step(*sim, 1.0).critical / 20.0);
+  const double e0 = sim->energies().total();
+  double worst = 0.0, min_bond = 1e30;
+  for (int s = 0; s < 10000; ++s) {
+    sim->step();
+    const Energies e = sim->energies();
+    worst = std::max(worst, std::fabs(e.total() - e0));
+    min_bond = std::min(min_bond, e.bond);
+  }
+  EXPECT_LT(worst, 1e-3 * e0);                 // tolerance 0.1 % over 10,000 steps
+  EXPECT_GT(sim->energies().bond, 0.05 * e0);  // the bonds really were loaded
+  EXPECT_EQ(sim->breaks.size(), 0u);
+}
+
+TEST(Conservation, IsolatedClusterConservesMomentum) {
+  // touching spheres: bonds, contacts, friction and dashpots all act
+  auto sim = free_cluster(kD, 0.3, 0.2);
+  sim->set_dt(1e-5);
+  sim->prepare();
+  const Vec3 p0 = sim->linear_momentum(), l0 = sim->angular_momentum();
+  for (int s = 0; s < 5000; ++s) sim->step();
+  const Vec3 p1 = sim->linear_momentum(), l1 = sim->angular_momentum();
+  double mass = 0.0;
+  for (double m : sim->particles.m) mass += m;
+  // tolerance: rounding, relative to the momentum scale m |v| (and m |v| L for the angular one)
+  EXPECT_LT(norm(p1 - p0), 1e-12 * mass * 5e-3);
+  EXPECT_LT(norm(l1 - l0), 1e-12 * mass * 5e-3 * 0.2);
+}
+
+namespace {
+// A bonded sheet broken by a cone; returns the state hash and the break list.
+struct RunResult {
+  std::uint64_t hash;
+  std::vector<BondBreak> breaks;
+  Vec3 load;
+};
+RunResult cone_run(int threads) {
+  SimulationParams prm;
+  prm.contact = {2.5e6, 2.5e5, 0.2, damping_ratio_from_restitution(0.3)};
+  prm.bond = {2.5e6, 2.5e5, 0.05e6, 0.05e6, 0.2};
+  prm.threads = threads;
+  Simulation sim(prm);
+  SheetSpec s;
+  s.length = 30 * kD;
+  s.width = 30 * kD;
+  s.thickness = kD;
+  s.diameter = kD;
+  s.packing = Packing::hexagonal;
+  s.origin = {0.0, -15 * kD, 0.5 * kD};
+  make_sheet(s, sim.particles);
+  bond_touching_pairs(sim.particles, sim.bonds, 1e-6);
+  sim.add_structure({"floor", Plane{}, {}, {}, {2.5e6, 2.5e5, 0.15, 0.3}, {}, {}, 0, {}});
+  sim.add_structure({"cone",
+                     Revolved::cone(0.3, 60.0, 0.1, 0.3, 0.5 * kD),
+                     {-0.16, 0.0, 0.0},
+                     {2.0, 0.0, 0.0},
+                     {2.5e6, 2.5e5, 0.15, 0.3},
+                     {},
+                     {},
+                     0,
+                     {}});
+  sim.prepare();
+  for (int k = 0; k < 3000; ++k) sim.step();
+  omp_set_num_threads(omp_get_num_procs());
+  return {sim.state_hash(), sim.breaks, sim.structures[1].force};
+}
+}  // namespace
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalState) {
+  const std::size_t saved = parallel_min_items();
+  set_parallel_min_items(0);  // a small scene, run in parallel all the same
+  const RunResult one = cone_run(1), two = cone_run(2);
+  set_parallel_min_items(saved);
+  EXPECT_GT(one.breaks.size(), 10u);  // the run exercises breakage and structure contact
+  EXPECT_EQ(one.hash, two.hash);
+  ASSERT_EQ(one.breaks.size(), two.breaks.size());
+  for (std::size_t k = 0; k < one.breaks.size(); ++k) {
+    EXPECT_EQ(one.breaks[k].bond, two.breaks[k].bond);
+    EXPECT_EQ(one.breaks[k].step, two.breaks[k].step);
+  }
+  EXPECT_EQ(one.load, two.load);
+}

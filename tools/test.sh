@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Install dependencies, build with assertions enabled, and run the default test suite.
+# The slow validation tests are run separately: ctest --preset slow (after a release build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/setup.sh
+cmake --preset release-assert >/dev/null
+cmake --build --preset release-assert
+ctest --preset release-assert -j 2
