@@ -11,6 +11,7 @@ option(ICEDEM_WERROR "Treat compiler warnings as errors" ON)
 option(ICEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ICEDEM_BUILD_TESTS "Build the test suite" ON)
 option(ICEDEM_BUILD_BENCH "Build the benchmarks" ON)
+option(ICEDEM_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -43,6 +44,11 @@ add_library(icedem_core STATIC
   src/icedem/build/bench_sheet.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+if(ICEDEM_NATIVE)
+  target_compile_options(icedem_core PUBLIC -march=native)
+endif()
+# sqrt without errno lets the compiler keep square roots inline and hoist loop invariants
+target_compile_options(icedem_core PRIVATE -fno-math-errno)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE icedem_warnings)
 

@@ -21,6 +21,7 @@ struct BondStore {
   std::vector<std::uint32_t> i, j;  // particle indices, i < j
   std::vector<double> radius;       // bond disc radius Rb = lambda min(Ri, Rj) [m]
   std::vector<BondState> state;
+  std::vector<std::uint32_t> pair;  // the bonded pair's index in the neighbour list (or none)
   // elastic state carried between steps (Potyondy & Cundall 2004 incremental form)
   std::vector<double> fn;  // normal force, tension positive [N]
   std::vector<Vec3> fs;    // shear force on particle j [N]
@@ -42,6 +43,7 @@ struct BondStore {
     j.push_back(a < b ? b : a);
     radius.push_back(disc_radius);
     state.push_back(BondState::intact);
+    pair.push_back(0xffffffffu);
     fn.push_back(0.0);
     fs.emplace_back();
     mn.push_back(0.0);

@@ -18,18 +18,21 @@ constexpr Quat operator*(const Quat& a, const Quat& b) {
 }
 
 inline Quat normalized(const Quat& q) {
-  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  return {q.w / n, q.x / n, q.y / n, q.z / n};
+  const double s = 1.0 / std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  return {q.w * s, q.x * s, q.y * s, q.z * s};
 }
 
 // Rotation by the vector phi (axis phi/|phi|, angle |phi|) as a unit quaternion.
 inline Quat quat_from_rotation_vector(const Vec3& phi) {
-  const double angle = norm(phi);
-  const double half = 0.5 * angle;
-  // sin(half)/angle, with its series for small angles so that the result stays exact to rounding.
-  const double s = angle > 1e-4 ? std::sin(half) / angle : 0.5 - angle * angle / 48.0;
-  const double c = angle > 1e-4 ? std::cos(half) : 1.0 - half * half / 2.0;
-  return {c, phi.x * s, phi.y * s, phi.z * s};
+  const double a2 = norm2(phi);
+  if (a2 < 1e-8) {
+    // series of cos(a/2) and sin(a/2)/a, exact to rounding for a < 1e-4
+    return {1.0 - a2 / 8.0, phi.x * (0.5 - a2 / 48.0), phi.y * (0.5 - a2 / 48.0),
+            phi.z * (0.5 - a2 / 48.0)};
+  }
+  const double angle = std::sqrt(a2);
+  const double s = std::sin(0.5 * angle) / angle;
+  return {std::cos(0.5 * angle), phi.x * s, phi.y * s, phi.z * s};
 }
 
 // Rotates the vector v by the unit quaternion q.

@@ -37,7 +37,7 @@ void Simulation::prepare() {
     params_.skin = n > 0 ? 0.1 * sum / static_cast<double>(n) : 1e-3;
   }
   neighbors.set_skin(params_.skin);
-  neighbors.build(particles);
+  rebuild_neighbors();
   for (auto& s : structures) s.slots.assign(n * static_cast<std::size_t>(s.max_hits()), WallSlot{});
   block_sums_.assign(2 * ((n + reduction_block - 1) / reduction_block + 1), Vec3{});
   for (auto& tb : thread_breaks_) tb.reserve(64);
@@ -50,12 +50,25 @@ void Simulation::step() {
   if (!prepared_) prepare();
   kick_drift();  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
   for (auto& s : structures) s.position += s.velocity * dt_;
-  if (neighbors.needs_rebuild(particles)) neighbors.build(particles);
+  if (neighbors.needs_rebuild(particles)) rebuild_neighbors();
   time_ += dt_;
   ++step_;
   compute_loads(dt_);  // bonds first: a bond broken now is a plain contact from the next step
   kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2
   check_finite();
+}
+
+void Simulation::rebuild_neighbors() {
+  neighbors.build(particles);
+  BondStore& bs = bonds;
+  NeighborList& nl = neighbors;
+  const std::size_t nb = bs.size();
+#pragma omp parallel for schedule(static) if (nb >= parallel_min_items())
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::uint32_t k = nl.find(bs.i[b], bs.j[b]);
+    bs.pair[b] = k;
+    if (k != NeighborList::no_pair && bs.state[b] == BondState::intact) nl.bonded[k] = 1;
+  }
 }
 
 void Simulation::compute_loads(double dt_increment) {
@@ -103,7 +116,10 @@ void Simulation::kick() {
 void Simulation::compute_bond_loads(double dt) {
   const ParticleStore& ps = particles;
   BondStore& bs = bonds;
+  NeighborList& nl = neighbors;
   const ParallelBondLaw law = params_.bond;
+  const LinearContactLaw contact = params_.contact;
+  const bool damped = law.zeta > 0.0 || contact.zeta > 0.0;
   const std::size_t nb = bs.size();
   const double now = time_;
   const std::uint64_t step = step_;
@@ -114,27 +130,30 @@ void Simulation::compute_bond_loads(double dt) {
     const std::uint32_t i = bs.i[b], j = bs.j[b];
     const Vec3 d = ps.x[j] - ps.x[i];
     const double dist = norm(d);
-    const Vec3 n = d / dist;
+    const Vec3 n = d * (1.0 / dist);
     const double overlap = ps.r[i] + ps.r[j] - dist;
     const Vec3 c = ps.x[i] + n * (ps.r[i] - 0.5 * overlap);  // bond centre, mid-gap
     const Vec3 ci = c - ps.x[i], cj = c - ps.x[j];
     const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
     const Vec3 dw = ps.w[j] - ps.w[i];
     const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
-    const double m_eff = 1.0 / (ps.inv_m[i] + ps.inv_m[j]);
-    const double i_eff = 1.0 / (ps.inv_i[i] + ps.inv_i[j]);
+    // square roots of the effective mass and inertia, for the dashpots only
+    const double root_m = damped ? 1.0 / std::sqrt(ps.inv_m[i] + ps.inv_m[j]) : 0.0;
+    const double root_i = law.zeta > 0.0 ? 1.0 / std::sqrt(ps.inv_i[i] + ps.inv_i[j]) : 0.0;
     BondElasticState s{bs.fn[b], bs.fs[b], bs.mn[b], bs.ms[b]};
-    const BondLoads loads = law.update(n, vrel, dw, spin, bs.radius[b], m_eff, i_eff, dt, s);
+    const BondLoads loads = law.update(n, vrel, dw, spin, bs.radius[b], root_m, root_i, dt, s);
     BreakMode mode{};
-    if (law.fails(loads, mode)) {
+    BondStress st{};
+    if (law.fails(s, bs.radius[b], st, mode)) {
       bs.state[b] = BondState::broken;
       bs.fn[b] = 0.0;
       bs.fs[b] = bs.ms[b] = Vec3{};
       bs.mn[b] = 0.0;
       bs.force_i[b] = bs.moment_i[b] = bs.moment_j[b] = Vec3{};
+      if (bs.pair[b] != NeighborList::no_pair) nl.bonded[bs.pair[b]] = 0;  // now a plain contact
       thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
-          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, c, loads.sigma,
-           loads.tau});
+          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, c, st.sigma,
+           st.tau});
       any_break = true;
       continue;
     }
@@ -142,7 +161,15 @@ void Simulation::compute_bond_loads(double dt) {
     bs.fs[b] = s.fs;
     bs.mn[b] = s.mn;
     bs.ms[b] = s.ms;
-    const Vec3 fj = loads.force_j;
+    Vec3 fj = loads.force_j;
+    // the contact spring acting in parallel with the bond (PFC linear parallel-bond model)
+    if (const std::uint32_t k = bs.pair[b]; k != NeighborList::no_pair) {
+      if (overlap > 0.0) {
+        fj += contact.force(n, overlap, vrel, spin, root_m, dt, nl.xi[k]);
+      } else {
+        nl.xi[k] = Vec3{};
+      }
+    }
     bs.force_i[b] = -fj;
     bs.moment_j[b] = loads.moment_j + cross(cj, fj);
     bs.moment_i[b] = -loads.moment_j - cross(ci, fj);
@@ -166,6 +193,7 @@ void Simulation::compute_contact_loads(double dt) {
   const std::size_t np = nl.size();
 #pragma omp parallel for schedule(static) if (np >= parallel_min_items())
   for (std::size_t k = 0; k < np; ++k) {
+    if (nl.bonded[k]) continue;  // evaluated with its bond
     const std::uint32_t i = nl.pi[k], j = nl.pj[k];
     const Vec3 d = ps.x[j] - ps.x[i];
     const double reach = ps.r[i] + ps.r[j];
@@ -178,14 +206,14 @@ void Simulation::compute_contact_loads(double dt) {
       continue;
     }
     const double dist = std::sqrt(dist2);
-    const Vec3 n = d / dist;
+    const Vec3 n = d * (1.0 / dist);
     const double overlap = reach - dist;
     const Vec3 ci = n * (ps.r[i] - 0.5 * overlap);
     const Vec3 cj = ci - d;
     const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
     const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
-    const double m_eff = 1.0 / (ps.inv_m[i] + ps.inv_m[j]);
-    const Vec3 fj = law.force(n, overlap, vrel, spin, m_eff, dt, nl.xi[k]);
+    const double root_m = law.zeta > 0.0 ? 1.0 / std::sqrt(ps.inv_m[i] + ps.inv_m[j]) : 0.0;
+    const Vec3 fj = law.force(n, overlap, vrel, spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;
     nl.force_i[k] = -fj;
     nl.moment_i[k] = -cross(ci, fj);
@@ -318,19 +346,17 @@ Energies Simulation::energies() const {
   const ParallelBondLaw& law = params_.bond;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (bonds.state[b] != BondState::intact) continue;
-    const BondSection sec = BondSection::of(bonds.radius[b]);
-    const double k_bend = law.kn / sec.area * sec.inertia;
-    const double k_twist = law.ks / sec.area * sec.polar;
+    const double k_bend = law.bending_stiffness(bonds.radius[b]);
+    const double k_twist = law.twisting_stiffness(bonds.radius[b]);
     e.bond += 0.5 * bonds.fn[b] * bonds.fn[b] / law.kn + 0.5 * norm2(bonds.fs[b]) / law.ks +
               0.5 * bonds.mn[b] * bonds.mn[b] / k_twist + 0.5 * norm2(bonds.ms[b]) / k_bend;
   }
   const LinearContactLaw& c = params_.contact;
   for (std::size_t k = 0; k < neighbors.size(); ++k) {
-    if (!neighbors.touching[k]) continue;
     const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
     const double overlap = ps.r[i] + ps.r[j] - norm(ps.x[j] - ps.x[i]);
-    if (overlap > 0.0) e.contact += 0.5 * c.kn * overlap * overlap;
-    e.contact += 0.5 * c.ks * norm2(neighbors.xi[k]);
+    if (overlap <= 0.0) continue;
+    e.contact += 0.5 * c.kn * overlap * overlap + 0.5 * c.ks * norm2(neighbors.xi[k]);
   }
   return e;
 }

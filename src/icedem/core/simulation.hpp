@@ -78,6 +78,7 @@ class Simulation {
   [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
+  void rebuild_neighbors();
   void kick_drift();
   void compute_loads(double dt_increment);
   void compute_bond_loads(double dt_increment);

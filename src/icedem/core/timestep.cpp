@@ -23,8 +23,8 @@ TimeStepEstimate auto_time_step(const Simulation& sim, double safety) {
   const ParallelBondLaw& bl = prm.bond;
   for (std::size_t b = 0; b < sim.bonds.size(); ++b) {
     if (sim.bonds.state[b] != BondState::intact) continue;
-    const BondSection sec = BondSection::of(sim.bonds.radius[b]);
-    const double k_bend = bl.kn / sec.area * sec.inertia, k_twist = bl.ks / sec.area * sec.polar;
+    const double k_bend = bl.bending_stiffness(sim.bonds.radius[b]);
+    const double k_twist = bl.twisting_stiffness(sim.bonds.radius[b]);
     for (std::uint32_t p : {sim.bonds.i[b], sim.bonds.j[b]}) {
       kt[p] += std::max(bl.kn, bl.ks);
       kr[p] += std::max(k_bend + bl.ks * ps.r[p] * ps.r[p], k_twist);

@@ -61,10 +61,15 @@ constexpr Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a,
 inline Vec3 rotate_into_plane(const Vec3& a, const Vec3& n) {
   const double before = norm2(a);
   if (before == 0.0) return a;
-  Vec3 t = tangential_part(a, n);
-  const double after = norm2(t);
-  if (after == 0.0) return Vec3{};
-  return t * std::sqrt(before / after);
+  const double an = dot(a, n);
+  const Vec3 t = a - an * n;
+  // |t|^2 = before (1 - e) with e = an^2 / before; the rescale factor is (1 - e)^(-1/2). The
+  // normal drifts little in one step, so e is tiny and the series (error below e^3 ~ 1e-18 for
+  // e < 1e-6) saves a square root and a division in the innermost loops.
+  const double e = an * an / before;
+  if (e < 1e-6) return t * (1.0 + e * (0.5 + 0.375 * e));
+  if (e >= 1.0) return Vec3{};
+  return t * (1.0 / std::sqrt(1.0 - e));
 }
 
 }  // namespace icedem

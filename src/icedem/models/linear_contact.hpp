@@ -19,19 +19,19 @@ struct LinearContactLaw {
   // Returns the force on the second body ("j", the one n points to) for overlap > 0.
   //  n: unit normal from the first body to the second; overlap [m]; vrel: velocity of the second
   //  body's surface point relative to the first's at the contact point [m/s]; spin: rate at which
-  //  the pair rotates about n [rad/s]; m_eff: effective mass [kg]; dt: the step [s].
+  //  the pair rotates about n [rad/s]; root_m: square root of the effective mass [kg^0.5] (used
+  //  by the dashpot only); dt: the step [s].
   //  xi: tangential spring displacement [m], updated in place.
   [[nodiscard]] Vec3 force(const Vec3& n, double overlap, const Vec3& vrel, double spin,
-                           double m_eff, double dt, Vec3& xi) const {
+                           double root_m, double dt, Vec3& xi) const {
     const double vn = dot(vrel, n);  // > 0 when separating
-    const double root = std::sqrt(m_eff);
-    const double cn = 2.0 * zeta * root * std::sqrt(kn);
+    const double cn = 2.0 * zeta * root_m * std::sqrt(kn);
     const double fn = std::fmax(0.0, kn * overlap - cn * vn);  // no tension
     const Vec3 vt = vrel - vn * n;
     // carry the spring with the rotating contact plane, then load it by this step's slip
     xi += (spin * dt) * cross(n, xi);
     xi = rotate_into_plane(xi, n) + vt * dt;
-    const double ct = 2.0 * zeta * root * std::sqrt(ks);
+    const double ct = 2.0 * zeta * root_m * std::sqrt(ks);
     Vec3 ft = -ks * xi - ct * vt;
     const double ft2 = norm2(ft);
     const double cap = mu * fn;

@@ -32,8 +32,12 @@ struct BondElasticState {
 struct BondLoads {
   Vec3 force_j;   // total force on j (i receives the opposite) [N]
   Vec3 moment_j;  // bond moment on j, excluding the lever arm of force_j [N m]
-  double sigma;   // peak tensile stress on the disc rim [Pa]
-  double tau;     // peak shear stress on the disc rim [Pa]
+};
+
+// Peak stresses on the rim of the bond disc.
+struct BondStress {
+  double sigma;  // peak tensile stress [Pa]
+  double tau;    // peak shear stress [Pa]
 };
 
 struct ParallelBondLaw {
@@ -43,17 +47,20 @@ struct ParallelBondLaw {
   double tau_c = 0.0;    // shear strength [Pa]
   double zeta = 0.0;     // optional bond dashpot damping ratio [-]
 
+  // Moment stiffnesses of the disc from the stiffnesses per unit area kn_bar = Kn / A and
+  // ks_bar = Ks / A: bending kn_bar I = Kn Rb^2 / 4, twisting ks_bar J = Ks Rb^2 / 2 [N m/rad].
+  [[nodiscard]] double bending_stiffness(double rb) const { return 0.25 * kn * rb * rb; }
+  [[nodiscard]] double twisting_stiffness(double rb) const { return 0.5 * ks * rb * rb; }
+
   // Advances the elastic state by one step and returns the bond's loads.
   //  n: unit normal from i to j; vrel: velocity of j's material point at the bond centre relative
   //  to i's [m/s]; dw: w_j - w_i [rad/s]; spin: rate of rigid rotation of the pair about n [rad/s];
-  //  m_eff [kg] and i_eff [kg m^2]: effective mass and moment of inertia (for the dashpot).
+  //  rb: disc radius [m]; root_m, root_i: square roots of the pair's effective mass [kg] and
+  //  moment of inertia [kg m^2] (used by the dashpot only); dt: the step [s].
   [[nodiscard]] BondLoads update(const Vec3& n, const Vec3& vrel, const Vec3& dw, double spin,
-                                 double rb, double m_eff, double i_eff, double dt,
+                                 double rb, double root_m, double root_i, double dt,
                                  BondElasticState& s) const {
-    const BondSection sec = BondSection::of(rb);
-    // Stiffnesses per unit area (kn_bar = Kn / A) give the moment stiffnesses of the disc.
-    const double kn_bar = kn / sec.area, ks_bar = ks / sec.area;
-    const double k_bend = kn_bar * sec.inertia, k_twist = ks_bar * sec.polar;
+    const double k_bend = bending_stiffness(rb), k_twist = twisting_stiffness(rb);
 
     // rotate the stored shear quantities with the pair and into the current contact plane
     const double turn = spin * dt;
@@ -70,24 +77,40 @@ struct ParallelBondLaw {
     s.mn -= k_twist * wn * dt;   // dMn = -ks_bar J dtheta_n
     s.ms -= (k_bend * dt) * ws;  // dMs = -kn_bar I dtheta_s
 
-    BondLoads out{};
-    out.force_j = -s.fn * n + s.fs;
-    out.moment_j = s.mn * n + s.ms;
+    BondLoads out{-s.fn * n + s.fs, s.mn * n + s.ms};
     if (zeta > 0.0) {
-      const double rm = std::sqrt(m_eff), ri = std::sqrt(i_eff);
-      out.force_j -= (2.0 * zeta * rm) * (std::sqrt(kn) * vn * n + std::sqrt(ks) * vt);
-      out.moment_j -= (2.0 * zeta * ri) * (std::sqrt(k_twist) * wn * n + std::sqrt(k_bend) * ws);
+      // c = 2 zeta sqrt(m k) for each of the four modes; sqrt(k_bend) = sqrt(Kn) Rb / 2 and
+      // sqrt(k_twist) = sqrt(Ks) Rb / sqrt(2)
+      const double skn = std::sqrt(kn), sks = std::sqrt(ks);
+      const double cm = 2.0 * zeta * root_m, ci = 2.0 * zeta * root_i * rb;
+      out.force_j -= cm * (skn * vn * n + sks * vt);
+      out.moment_j -= ci * (sks * std::numbers::sqrt2 * 0.5 * wn * n + 0.5 * skn * ws);
     }
-    // Peak rim stresses [paper Eq. 1 and 3 with the sign of Eq. 1 corrected: tension raises the
-    // tensile stress]: sigma = Fn/A + |Ms| Rb / I, tau = |Fs|/A + |Mn| Rb / J.
-    out.sigma = s.fn / sec.area + norm(s.ms) * rb / sec.inertia;
-    out.tau = norm(s.fs) / sec.area + std::fabs(s.mn) * rb / sec.polar;
     return out;
   }
 
-  // Failure criterion; returns true and the mode when either strength is reached.
-  [[nodiscard]] bool fails(const BondLoads& l, BreakMode& mode) const {
-    const double rt = l.sigma / sigma_c, rs = l.tau / tau_c;
+  // Peak rim stresses [paper Eq. 1 and 3 with the sign of Eq. 1 corrected: tension raises the
+  // tensile stress]: sigma = Fn/A + |Ms| Rb / I, tau = |Fs|/A + |Mn| Rb / J, where
+  // Rb / I = 4 / (pi Rb^3) and Rb / J = 2 / (pi Rb^3).
+  [[nodiscard]] static BondStress stress(const BondElasticState& s, double rb) {
+    const double inv_r = 1.0 / rb;
+    const double inv_a = inv_r * inv_r * std::numbers::inv_pi;
+    return {s.fn * inv_a + 4.0 * inv_a * inv_r * norm(s.ms),
+            norm(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn)};
+  }
+
+  // Failure criterion; returns true and the mode when either strength is reached. The cheap
+  // bound |v| <= |vx| + |vy| + |vz| rules out failure for most bonds without a square root.
+  [[nodiscard]] bool fails(const BondElasticState& s, double rb, BondStress& st,
+                           BreakMode& mode) const {
+    const double inv_r = 1.0 / rb;
+    const double inv_a = inv_r * inv_r * std::numbers::inv_pi;
+    auto l1 = [](const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+    const double sigma_bound = s.fn * inv_a + 4.0 * inv_a * inv_r * l1(s.ms);
+    const double tau_bound = l1(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn);
+    if (sigma_bound < sigma_c && tau_bound < tau_c) return false;
+    st = stress(s, rb);
+    const double rt = st.sigma / sigma_c, rs = st.tau / tau_c;
     if (rt < 1.0 && rs < 1.0) return false;
     mode = rt >= rs ? BreakMode::tension : BreakMode::shear;
     return true;

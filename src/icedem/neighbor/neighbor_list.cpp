@@ -94,6 +94,12 @@ void NeighborList::for_each_candidate(const ParticleStore& ps, std::uint32_t i,
   }
 }
 
+std::uint32_t NeighborList::find(std::uint32_t i, std::uint32_t j) const {
+  const auto first = pj.begin() + start[i], last = pj.begin() + start[i + 1];
+  const auto it = std::lower_bound(first, last, j);
+  return it != last && *it == j ? static_cast<std::uint32_t>(it - pj.begin()) : no_pair;
+}
+
 void NeighborList::build(const ParticleStore& ps) {
   const std::size_t n = ps.size();
   // keep the previous list to carry the contact history over
@@ -116,6 +122,7 @@ void NeighborList::build(const ParticleStore& ps) {
   pj.resize(np);
   xi.resize(np);
   touching.assign(np, 0);
+  bonded.assign(np, 0);
   force_i.assign(np, Vec3{});
   moment_i.assign(np, Vec3{});
   moment_j.assign(np, Vec3{});

@@ -17,9 +17,12 @@ namespace icedem {
 class NeighborList {
  public:
   // pair data, index k
-  std::vector<std::uint32_t> pi, pj;     // particle indices, pi[k] < pj[k]
-  std::vector<Vec3> xi;                  // tangential spring displacement (contact history) [m]
-  std::vector<std::uint8_t> touching;    // 1 when the pair overlapped in the last load evaluation
+  std::vector<std::uint32_t> pi, pj;   // particle indices, pi[k] < pj[k]
+  std::vector<Vec3> xi;                // tangential spring displacement (contact history) [m]
+  std::vector<std::uint8_t> touching;  // 1 when the pair's slots hold this step's contact load
+  // 1 when an intact bond joins the pair: its contact is then evaluated in the bond loop, with
+  // the bond's loads, and the pair loop skips it (set by the Simulation after each build)
+  std::vector<std::uint8_t> bonded;
   std::vector<Vec3> force_i;             // force on pi[k] this step (pj[k] gets the opposite) [N]
   std::vector<Vec3> moment_i, moment_j;  // moments on pi[k] and pj[k] this step [N m]
   // CSR by i: pairs of particle p as first member are [start[p], start[p+1])
@@ -38,6 +41,10 @@ class NeighborList {
 
   // Rebuilds the pair list for the particles' current positions, keeping contact history.
   void build(const ParticleStore& ps);
+
+  // Index of pair (i, j), i < j, or no_pair when it is not in the list.
+  static constexpr std::uint32_t no_pair = 0xffffffffu;
+  [[nodiscard]] std::uint32_t find(std::uint32_t i, std::uint32_t j) const;
 
  private:
   void bin_particles(const ParticleStore& ps);
