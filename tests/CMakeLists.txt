@@ -16,6 +16,10 @@ target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icedem_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
 gtest_discover_tests(icedem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+add_executable(icedem_alloc_tests unit/test_no_alloc.cpp)
+target_link_libraries(icedem_alloc_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
+gtest_discover_tests(icedem_alloc_tests DISCOVERY_TIMEOUT 60)
+
 add_test(NAME cli.version COMMAND icedem --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "icedem [0-9]+\\.[0-9]+")
 add_test(NAME cli.help COMMAND icedem --help)

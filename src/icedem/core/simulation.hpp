@@ -71,6 +71,10 @@ class Simulation {
   // Advances by one step of dt().
   void step();
 
+  // Rebuilds the neighbour list now (step() does so whenever the skin requires it) and links each
+  // bond to its pair in the list.
+  void rebuild_neighbors();
+
   [[nodiscard]] Energies energies() const;
   [[nodiscard]] Vec3 linear_momentum() const;
   [[nodiscard]] Vec3 angular_momentum() const;  // about the origin
@@ -78,7 +82,6 @@ class Simulation {
   [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
-  void rebuild_neighbors();
   void kick_drift();
   void compute_loads(double dt_increment);
   void compute_bond_loads(double dt_increment);
