@@ -11,6 +11,7 @@ add_executable(icedem_tests
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
+  physics/test_structures.cpp
 )
 target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icedem_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)

@@ -291,8 +291,9 @@ void Simulation::compute_structure_loads(double dt) {
                 const Vec3 cp = hits[h].point + origin;
                 const Vec3 arm = cp - ps.x[p];
                 const Vec3 vrel = ps.v[p] + cross(ps.w[p], arm) - vwall;
-                const Vec3 fp =
-                    law.force(hits[h].normal, hits[h].overlap, vrel, 0.0, ps.m[p], dt, next[h].xi);
+                // a structure is immovable: the effective mass is the particle's own
+                const Vec3 fp = law.force(hits[h].normal, hits[h].overlap, vrel, 0.0,
+                                          std::sqrt(ps.m[p]), dt, next[h].xi);
                 ps.f[p] += fp;
                 ps.t[p] += cross(arm, fp);
                 bf -= fp;
