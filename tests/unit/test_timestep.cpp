@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "icedem/core/timestep.hpp"
 #include "support.hpp"
@@ -45,4 +46,25 @@ TEST(TimeStep, ChosenStepIsStableAndTwiceCriticalIsNot) {
   // the energy oscillates by at most 1 / (1 - (omega dt / 2)^2) - 1 = 33 %; beyond it, it grows.
   EXPECT_LT(energy_growth(0.5), 1.34);
   EXPECT_GT(energy_growth(2.0), 1e3);
+}
+
+TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
+  prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
+  auto sim = two_spheres(prm, kD, true);
+  sim->prepare();
+  for (int s = 0; s < 10; ++s) sim->step();
+  sim->particles.v[1].y = std::numeric_limits<double>::quiet_NaN();  // as a blow-up leaves it
+  try {
+    sim->step();
+    FAIL() << "the run should have stopped";
+  } catch (const NonFiniteState& e) {
+    EXPECT_EQ(e.step(), 11u);
+    EXPECT_LE(e.particle(), 1u);  // the bond has carried the NaN to particle 0 as well
+    const std::string what = e.what();
+    EXPECT_NE(what.find("step 11"), std::string::npos) << what;
+    EXPECT_NE(what.find("particle " + std::to_string(e.particle())), std::string::npos) << what;
+    EXPECT_NE(what.find("try"), std::string::npos) << what;  // suggests a time step
+  }
 }

@@ -54,8 +54,7 @@ void Simulation::step() {
   time_ += dt_;
   ++step_;
   compute_loads(dt_);  // bonds first: a bond broken now is a plain contact from the next step
-  kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2
-  check_finite();
+  kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
 }
 
 void Simulation::rebuild_neighbors() {
@@ -106,11 +105,17 @@ void Simulation::kick() {
   const std::size_t n = ps.size();
   const double h = 0.5 * dt_;
   const Vec3 g = params_.gravity;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(|| : bad) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
     add_masked(ps.w[p], ps.t[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+    // a sum is finite only if all its terms are
+    const double sum = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
+                       ps.w[p].x + ps.w[p].y + ps.w[p].z;
+    bad = bad || !std::isfinite(sum);
   }
+  if (bad) report_non_finite();
 }
 
 void Simulation::compute_bond_loads(double dt) {
@@ -316,25 +321,23 @@ void Simulation::compute_structure_loads(double dt) {
   }
 }
 
-void Simulation::check_finite() const {
+void Simulation::report_non_finite() const {
   const ParticleStore& ps = particles;
   const std::size_t n = ps.size();
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad) if (n >= parallel_min_items())
-  for (std::size_t p = 0; p < n; ++p) {
-    const double s = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
-                     ps.w[p].x + ps.w[p].y + ps.w[p].z;
-    bad = bad || !std::isfinite(s);
-  }
-  if (!bad) return;
+  std::size_t first = n, count = 0;
   for (std::size_t p = 0; p < n; ++p) {
     if (is_finite(ps.x[p]) && is_finite(ps.v[p]) && is_finite(ps.w[p])) continue;
-    throw NonFiniteState(
-        fmt::format("non-finite state at step {} (t = {:.6g} s), particle {}: the time step "
-                    "{:.3g} s is probably too large; try {:.3g} s",
-                    step_, time_, ps.id[p], dt_, 0.5 * auto_time_step(*this).dt),
-        step_, ps.id[p]);
+    if (first == n) first = p;
+    ++count;
   }
+  const std::uint32_t id = first < n ? ps.id[first] : 0;
+  const double suggestion = 0.5 * std::min(dt_, auto_time_step(*this).dt);
+  throw NonFiniteState(
+      fmt::format(
+          "non-finite state at step {} (t = {:.6g} s), particle {} ({} particle(s) in all): "
+          "the time step {:.3g} s is probably too large; try {:.3g} s",
+          step_, time_, id, count, dt_, suggestion),
+      step_, id);
 }
 
 Energies Simulation::energies() const {

@@ -89,7 +89,7 @@ class Simulation {
   void gather_pair_loads();
   void compute_structure_loads(double dt_increment);
   void kick();
-  void check_finite() const;
+  [[noreturn]] void report_non_finite() const;
 
   SimulationParams params_;
   double time_ = 0.0;
