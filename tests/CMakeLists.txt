@@ -12,14 +12,19 @@ add_executable(icedem_tests
   physics/test_bond.cpp
   physics/test_conservation.cpp
   physics/test_structures.cpp
+  physics/test_water.cpp
 )
 target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icedem_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
 gtest_discover_tests(icedem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-add_executable(icedem_alloc_tests unit/test_no_alloc.cpp)
-target_link_libraries(icedem_alloc_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
-gtest_discover_tests(icedem_alloc_tests DISCOVERY_TIMEOUT 60)
+# The allocation counter replaces the global operator new, which the sanitizers' own allocator
+# owns in the sanitizer build: there the test is left out.
+if(NOT ICEDEM_SANITIZE)
+  add_executable(icedem_alloc_tests unit/test_no_alloc.cpp)
+  target_link_libraries(icedem_alloc_tests PRIVATE icedem_core icedem_warnings GTest::gtest_main)
+  gtest_discover_tests(icedem_alloc_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 add_test(NAME cli.version COMMAND icedem --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "icedem [0-9]+\\.[0-9]+")

@@ -1,5 +1,5 @@
-// `icedem demo`: a small self-contained run until scenario files exist: a bonded ice sheet lying
-// on a frictional floor is pushed by a narrow upward-breaking cone moving at 0.2 m/s; the cone's
+// `icedem demo`: a small self-contained run until scenario files exist: a bonded ice sheet
+// floating in still water is broken by a narrow upward-breaking cone moving at 0.2 m/s; the cone's
 // load history, the bond breaks and a summary are written to the output folder.
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -43,13 +43,16 @@ int run_demo(const DemoOpts& o) {
   prm.contact = {2.5e6, 2.5e5, 0.2, damping_ratio_from_restitution(e_particle)};
   prm.bond = {2.5e6, 2.5e5, 0.16e6, 0.16e6, 0.2};
   prm.threads = o.threads;
+  prm.water_enabled = true;  // fresh water, surface at z = 0
   Simulation sim(prm);
   SheetSpec sheet;
   sheet.length = 2.0;
   sheet.width = 1.2;
   sheet.thickness = d;
   sheet.diameter = d;
-  sheet.origin = {0.0, -0.6 + 0.5 * d, 0.5 * d};
+  // floating at its hydrostatic draft (26.5 mm of 32 mm for 920 in 1000 kg/m^3), so it starts at
+  // rest
+  sheet.origin = {0.0, -0.6 + 0.5 * d, 0.5 * d - floating_draft(0.5 * d, 920.0, 1000.0)};
   const SheetInfo info = make_sheet(sheet, sim.particles);
   bond_touching_pairs(sim.particles, sim.bonds, 1e-6 * d);
   for (std::uint32_t p = 0; p < info.count; ++p) {
@@ -57,12 +60,8 @@ int run_demo(const DemoOpts& o) {
       sim.particles.held[p] = dof::translation;  // far edge held
     }
   }
-  Structure floor{
-      "floor", Plane{}, {}, {}, {2.5e6, 2.5e5, 0.15, damping_ratio_from_restitution(e_wall)},
-      {},      {},      0,  {}};
-  sim.add_structure(std::move(floor));
   Structure cone{"cone",
-                 Revolved::cone(0.61, 60.0, 0.25, 0.45, 0.5 * d),
+                 Revolved::cone(0.61, 60.0, 0.25, 0.45, 0.0),
                  {-0.33, 0.0, 0.0},
                  {0.2, 0.0, 0.0},
                  {2.5e6, 2.5e5, 0.15, damping_ratio_from_restitution(e_wall)},
@@ -116,7 +115,7 @@ int run_demo(const DemoOpts& o) {
   br.close();
   nlohmann::json j;
   j["version"] = icedem::version;
-  j["case"] = "demo: bonded sheet on a floor pushed by a 60 degree cone at 0.2 m/s";
+  j["case"] = "demo: floating bonded sheet broken by a 60 degree cone moving at 0.2 m/s";
   j["particles"] = sim.particles.size();
   j["bonds"] = sim.bonds.size();
   j["broken_bonds"] = sim.breaks.size();

@@ -75,6 +75,20 @@ void Simulation::compute_loads(double dt_increment) {
   compute_contact_loads(dt_increment);
   gather_pair_loads();
   compute_structure_loads(dt_increment);
+  if (params_.water_enabled) apply_water_loads();
+}
+
+void Simulation::apply_water_loads() {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const WaterLaw water = params_.water;
+  const Vec3 g = params_.gravity;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+  for (std::size_t p = 0; p < n; ++p) {
+    const WaterLoad l = water.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
+    ps.f[p] += l.force;
+    ps.t[p] += l.moment;
+  }
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "icedem/geometry/structure.hpp"
 #include "icedem/models/linear_contact.hpp"
 #include "icedem/models/parallel_bond.hpp"
+#include "icedem/models/water.hpp"
 #include "icedem/neighbor/neighbor_list.hpp"
 
 namespace icedem {
@@ -19,8 +20,10 @@ struct SimulationParams {
   Vec3 gravity{0.0, 0.0, -9.81};  // [m/s^2]
   LinearContactLaw contact;       // particle-particle contact
   ParallelBondLaw bond;           // parallel bonds
-  double skin = 0.0;              // Verlet skin [m]; 0: a tenth of the mean particle diameter
-  int threads = 0;                // OpenMP threads; 0: the OpenMP default
+  bool water_enabled = false;     // still water: buoyancy and drag on every particle
+  WaterLaw water;
+  double skin = 0.0;  // Verlet skin [m]; 0: a tenth of the mean particle diameter
+  int threads = 0;    // OpenMP threads; 0: the OpenMP default
 };
 
 // Thrown when a position, velocity or load stops being finite.
@@ -88,6 +91,7 @@ class Simulation {
   void compute_contact_loads(double dt_increment);
   void gather_pair_loads();
   void compute_structure_loads(double dt_increment);
+  void apply_water_loads();
   void kick();
   [[noreturn]] void report_non_finite() const;
 
