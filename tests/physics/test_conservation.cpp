@@ -77,18 +77,13 @@ TEST(Conservation, IsolatedClusterConservesMomentum) {
 }
 
 namespace {
-// A bonded sheet broken by a cone; returns the state hash and the break list.
-struct RunResult {
-  std::uint64_t hash;
-  std::vector<BondBreak> breaks;
-  Vec3 load;
-};
-RunResult cone_run(int threads) {
+// A bonded sheet broken by a cone.
+std::unique_ptr<Simulation> cone_scene(int threads) {
   SimulationParams prm;
   prm.contact = {2.5e6, 2.5e5, 0.2, damping_ratio_from_restitution(0.3)};
   prm.bond = {2.5e6, 2.5e5, 0.05e6, 0.05e6, 0.2};
   prm.threads = threads;
-  Simulation sim(prm);
+  auto sim = std::make_unique<Simulation>(prm);
   SheetSpec s;
   s.length = 30 * kD;
   s.width = 30 * kD;
@@ -96,31 +91,33 @@ RunResult cone_run(int threads) {
   s.diameter = kD;
   s.packing = Packing::hexagonal;
   s.origin = {0.0, -15 * kD, 0.5 * kD};
-  make_sheet(s, sim.particles);
-  bond_touching_pairs(sim.particles, sim.bonds, 1e-6);
-  sim.add_structure({"floor", Plane{}, {}, {}, {2.5e6, 2.5e5, 0.15, 0.3}, {}, {}, 0, {}});
-  sim.add_structure({"cone",
-                     Revolved::cone(0.3, 60.0, 0.1, 0.3, 0.5 * kD),
-                     {-0.16, 0.0, 0.0},
-                     {2.0, 0.0, 0.0},
-                     {2.5e6, 2.5e5, 0.15, 0.3},
-                     {},
-                     {},
-                     0,
-                     {}});
-  sim.prepare();
-  for (int k = 0; k < 3000; ++k) sim.step();
-  omp_set_num_threads(omp_get_num_procs());
+  make_sheet(s, sim->particles);
+  bond_touching_pairs(sim->particles, sim->bonds, 1e-6);
+  sim->add_structure({"floor", Plane{}, {}, {}, {2.5e6, 2.5e5, 0.15, 0.3}, {}, {}, 0, {}});
+  sim->add_structure({"cone",
+                      Revolved::cone(0.3, 60.0, 0.1, 0.3, 0.5 * kD),
+                      {-0.16, 0.0, 0.0},
+                      {2.0, 0.0, 0.0},
+                      {2.5e6, 2.5e5, 0.15, 0.3},
+                      {},
+                      {},
+                      0,
+                      {}});
+  sim->prepare();
+  return sim;
+}
+
+struct RunResult {
+  std::uint64_t hash;
+  std::vector<BondBreak> breaks;
+  Vec3 load;
+};
+RunResult run(Simulation& sim, int steps = 3000) {
+  for (int k = 0; k < steps; ++k) sim.step();
   return {sim.state_hash(), sim.breaks, sim.structures[1].force};
 }
-}  // namespace
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalState) {
-  const std::size_t saved = parallel_min_items();
-  set_parallel_min_items(0);  // a small scene, run in parallel all the same
-  const RunResult one = cone_run(1), two = cone_run(2);
-  set_parallel_min_items(saved);
-  EXPECT_GT(one.breaks.size(), 10u);  // the run exercises breakage and structure contact
+void expect_same(const RunResult& one, const RunResult& two) {
   EXPECT_EQ(one.hash, two.hash);
   ASSERT_EQ(one.breaks.size(), two.breaks.size());
   for (std::size_t k = 0; k < one.breaks.size(); ++k) {
@@ -128,4 +125,99 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalState) {
     EXPECT_EQ(one.breaks[k].step, two.breaks[k].step);
   }
   EXPECT_EQ(one.load, two.load);
+}
+
+// Runs with the small-scene serial cut-off disabled, so that the loops really are threaded.
+struct ForceParallel {
+  std::size_t saved = parallel_min_items();
+  ForceParallel() { set_parallel_min_items(0); }
+  ~ForceParallel() {
+    set_parallel_min_items(saved);
+    omp_set_num_threads(omp_get_num_procs());
+  }
+};
+}  // namespace
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalState) {
+  ForceParallel threaded;
+  auto a = cone_scene(1);
+  const RunResult one = run(*a);
+  auto b = cone_scene(2);
+  const RunResult two = run(*b);
+  EXPECT_GT(one.breaks.size(), 10u);  // the run exercises breakage and structure contact
+  expect_same(one, two);
+}
+
+TEST(Determinism, SimulationsWithDifferentThreadCountsInterleave) {
+  // each simulation applies its own thread count at every step (OpenMP's setting is global)
+  ForceParallel threaded;
+  auto reference = cone_scene(1);
+  const RunResult alone = run(*reference);
+  auto a = cone_scene(1);
+  auto b = cone_scene(2);
+  RunResult ra{}, rb{};
+  for (int k = 0; k < 30; ++k) {
+    ra = run(*a, 100);
+    rb = run(*b, 100);
+  }
+  expect_same(alone, ra);
+  expect_same(alone, rb);
+}
+
+TEST(Conservation, EmptySimulationSteps) {
+  Simulation sim(SimulationParams{});
+  sim.prepare();
+  for (int k = 0; k < 3; ++k) sim.step();
+  EXPECT_EQ(sim.step_count(), 3u);
+  EXPECT_EQ(sim.neighbors.size(), 0u);
+}
+
+TEST(Conservation, ElasticBounceOnAPlaneConservesEnergyIncludingTheWallSpring) {
+  SimulationParams prm;
+  Simulation sim(prm);
+  sim.particles.add({0.0, 0.0, 0.1}, 0.5 * kD, kRho);
+  sim.add_structure({"floor", Plane{}, {}, {}, {2.5e6, 2.5e5, 0.0, 0.0}, {}, {}, 0, {}});
+  sim.set_dt(1e-6);  // omega dt = 0.013: Verlet's energy error (omega dt)^2 / 8 ~ 2e-5
+  sim.prepare();
+  const double e0 = sim.energies().total();
+  double worst = 0.0;
+  int in_contact = 0;
+  for (int k = 0; k < 400000; ++k) {  // 0.4 s: two bounces
+    sim.step();
+    in_contact += sim.structures[0].contacts > 0 ? 1 : 0;
+    worst = std::max(worst, std::fabs(sim.energies().total() - e0));
+  }
+  EXPECT_GT(in_contact, 100);
+  // tolerance 1e-4 of the energy: the wall spring's share is counted while in contact
+  EXPECT_LT(worst, 1e-4 * e0);
+}
+
+TEST(Contact, HistoryOfAPairThatSeparatesOnARebuildStepIsDropped) {
+  // slide two spheres past each other so that friction loads the tangential spring, let them
+  // separate while the neighbour list is rebuilt every step, then bring them back head-on with
+  // no tangential motion: the new contact must start with an empty spring
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, 2.5e5, 0.3, damping_ratio_from_restitution(0.5)};
+  Simulation sim(prm);
+  sim.particles.add({0.0, 0.0, 0.0}, 0.5 * kD, kRho);
+  sim.particles.add({kD - 2e-5, 0.0, 0.0}, 0.5 * kD, kRho);
+  sim.particles.held[0] = sim.particles.held[1] = dof::all;
+  sim.particles.v[1] = {0.0, 0.05, 0.0};
+  sim.set_dt(1e-6);
+  sim.prepare();
+  for (int k = 0; k < 200; ++k) sim.step();
+  ASSERT_GT(norm(sim.neighbors.xi[0]), 0.0);  // loaded
+  sim.particles.v[1] = {0.05, 0.0, 0.0};      // separate, rebuilding every step
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    sim.rebuild_neighbors();
+  }
+  // and back exactly along the line of centres: no tangential motion at all
+  sim.particles.x[1].y = sim.particles.x[1].z = 0.0;
+  sim.particles.v[1] = {-0.05, 0.0, 0.0};
+  for (int k = 0; k < 5000; ++k) sim.step();
+  ASSERT_GT(norm(sim.particles.f[1]), 1.0);  // in contact again
+  // a stale spring would push sideways with the full friction force, 0.3 Fn
+  EXPECT_EQ(sim.particles.f[1].y, 0.0);
+  EXPECT_EQ(sim.particles.f[1].z, 0.0);
 }

@@ -2,50 +2,88 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "icedem/core/timestep.hpp"
+#include "icedem/models/damping.hpp"
 #include "support.hpp"
 
 using namespace icedem;
 using namespace icedem::testing;
 
-TEST(TimeStep, BondedPairBoundIsTheExactPairFrequency) {
+namespace {
+// Largest ratio E(t) / E(0) over `steps` steps of an undamped compressed bonded pair with a
+// spin and a shear, integrated at `factor` x the stability limit.
+double energy_growth(double ks_over_kn, double factor, int steps = 20000) {
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, ks_over_kn * 2.5e6, 10.0, 0.0};
+  prm.bond = {2.5e6, ks_over_kn * 2.5e6, 1e30, 1e30, 0.0};
+  auto sim = two_spheres(prm, 0.999 * kD, true);  // overlapping: contact spring active too
+  sim->particles.v[1] = {1e-3, 2e-3, -1e-3};
+  sim->particles.w[0] = {0.3, -0.2, 0.1};
+  sim->prepare();
+  sim->set_dt(factor * auto_time_step(*sim, 1.0, 0).critical);
+  const double e0 = sim->energies().total();
+  double worst = 1.0;
+  for (int s = 0; s < steps; ++s) {
+    sim->step();
+    worst = std::max(worst, sim->energies().total() / e0);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(TimeStep, StabilityLimitIsABoundForAnyShearStiffness) {
+  // Gershgorin's bound must hold whatever Ks / Kn: just below it, energy stays bounded (Verlet's
+  // energy error oscillates by at most 1 / (1 - (omega dt / 2)^2) - 1, below 2 here); far above
+  // the true limit it grows without bound.
+  for (double ratio : {0.1, 0.5, 1.0}) {
+    EXPECT_LT(energy_growth(ratio, 0.95), 2.0) << "Ks / Kn = " << ratio;
+  }
+  EXPECT_GT(energy_growth(0.1, 4.0, 2000), 1e3);
+}
+
+TEST(TimeStep, DampedImpactsAtTheAutomaticStepNeverGainEnergy) {
+  // heavy damping narrows velocity Verlet's stability range to omega dt <= 2 (sqrt(1 + z^2) - z)
+  for (double e : {0.05, 0.1, 0.3, 0.9}) {
+    SimulationParams prm = no_gravity();
+    prm.contact = {2.5e6, 2.5e5, 0.3, damping_ratio_from_restitution(e)};
+    // two spheres far apart: no candidate contact yet, yet the step must resolve their collision
+    auto sim = two_spheres(prm, 0.2, false);
+    sim->particles.v[0] = {1.0, 0.0, 0.0};
+    sim->prepare();
+    const TimeStepEstimate est = auto_time_step(*sim);
+    EXPECT_DOUBLE_EQ(sim->dt(), est.dt);
+    EXPECT_LE(est.dt, est.contact_time / 10.0);
+    for (int s = 0; s < 40000; ++s) sim->step();
+    const double rebound = sim->particles.v[1].x - sim->particles.v[0].x;  // approach was 1 m/s
+    EXPECT_GT(rebound, 0.0) << "e = " << e;
+    EXPECT_LT(rebound, e) << "e = " << e;  // dissipates at least what was asked: never unstable
+    // At 10 steps per contact the restitution is resolved to about 10 % for e >= 0.3 (measured:
+    // -9.4 % for e = 0.3 at this impact speed, -1.2 % at 0.2 m/s); heavily damped contacts
+    // (e <= 0.1) come out markedly more dissipative (docs/models.md has the table).
+    if (e >= 0.3) {
+      EXPECT_NEAR(rebound, e, 0.1 * e) << "e = " << e;
+    }
+  }
+}
+
+TEST(TimeStep, DescribesTheLimit) {
   SimulationParams prm = no_gravity();
   prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
   prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
   auto sim = two_spheres(prm, kD, true);
   sim->prepare();
-  const TimeStepEstimate est = auto_time_step(*sim, 0.5);
-  // compressed pair: bond and contact springs in parallel, omega^2 = 2 (2 Kn) / m exactly
-  const double m = sim->particles.m[0];
-  EXPECT_NEAR(est.critical, 2.0 / std::sqrt(4.0 * 2.5e6 / m), 1e-12);
-  EXPECT_FALSE(est.rotational);
-  EXPECT_DOUBLE_EQ(est.dt, 0.5 * est.critical);
-  EXPECT_DOUBLE_EQ(sim->dt(), est.dt);  // prepare() chose it
-  EXPECT_NE(est.describe().find("translational"), std::string::npos);
-}
-
-TEST(TimeStep, ChosenStepIsStableAndTwiceCriticalIsNot) {
-  auto energy_growth = [](double factor) {
-    SimulationParams prm = no_gravity();
-    prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
-    prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
-    auto sim = two_spheres(prm, kD, true);
-    sim->particles.v[1] = {1e-3, 0.0, 0.0};
-    sim->prepare();
-    sim->set_dt(factor * auto_time_step(*sim, 1.0).critical);
-    const double e0 = sim->energies().total();
-    double worst = 1.0;
-    for (int s = 0; s < 20000; ++s) {
-      sim->step();
-      worst = std::max(worst, sim->energies().total() / e0);
-    }
-    return worst;
-  };
-  // Verlet's energy error stays bounded below the critical step: at omega dt = 1 (safety 0.5)
-  // the energy oscillates by at most 1 / (1 - (omega dt / 2)^2) - 1 = 33 %; beyond it, it grows.
-  EXPECT_LT(energy_growth(0.5), 1.34);
-  EXPECT_GT(energy_growth(2.0), 1e3);
+  const TimeStepEstimate stable = auto_time_step(*sim, 0.5, 0);
+  EXPECT_EQ(stable.limit, StepLimit::translation);
+  EXPECT_DOUBLE_EQ(stable.dt, 0.5 * stable.critical);
+  EXPECT_NE(stable.describe().find("translational stability"), std::string::npos);
+  const TimeStepEstimate resolved = auto_time_step(*sim, 0.5, 100);
+  EXPECT_EQ(resolved.limit, StepLimit::contact_duration);
+  // pi sqrt(m_eff / Kn) with m_eff = m / 2
+  EXPECT_NEAR(resolved.contact_time,
+              std::numbers::pi * std::sqrt(0.5 * sim->particles.m[0] / 2.5e6), 1e-15);
+  EXPECT_DOUBLE_EQ(resolved.dt, resolved.contact_time / 100.0);
 }
 
 TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {

@@ -7,13 +7,26 @@
 
 using namespace icedem;
 
-TEST(Vec3, RotateIntoPlaneKeepsMagnitudeAndRemovesNormalPart) {
+TEST(Vec3, FollowContactPlaneKeepsMagnitudeAndRemovesNormalPart) {
   const Vec3 n = Vec3{1.0, 1.0, 0.0} / std::sqrt(2.0);
   const Vec3 a{3.0, 1.0, 2.0};
-  const Vec3 r = rotate_into_plane(a, n);
+  const Vec3 r = follow_contact_plane(a, n);
   EXPECT_NEAR(dot(r, n), 0.0, 1e-14);
   EXPECT_NEAR(norm(r), norm(a), 1e-14);
-  EXPECT_EQ(rotate_into_plane(Vec3{}, n), Vec3{});
+  EXPECT_EQ(follow_contact_plane(Vec3{}, n), Vec3{});
+  // small drift of the normal: the series branch, same answer to rounding
+  const Vec3 m = Vec3{1e-4, 0.0, 1.0} / std::sqrt(1.0 + 1e-8);
+  const Vec3 u = follow_contact_plane({1.0, 0.0, 0.0}, m);
+  EXPECT_NEAR(norm(u), 1.0, 1e-15);
+  EXPECT_NEAR(dot(u, m), 0.0, 1e-15);
+}
+
+TEST(Vec3, SteadySpinKeepsTheStoredShearLength) {
+  // a million steps of 1e-3 rad about n: the vector turns round but keeps its length
+  const Vec3 n{0.0, 0.0, 1.0};
+  Vec3 a{1.0, 0.0, 0.0};
+  for (int k = 0; k < 1000000; ++k) a = follow_contact_plane(a, n, 1e-3);
+  EXPECT_NEAR(norm(a), 1.0, 1e-9);
 }
 
 TEST(Quat, RotationVectorRotatesByItsAngle) {

@@ -13,9 +13,17 @@
 
 namespace icedem {
 
-Simulation::Simulation(SimulationParams params) : params_(params) {
+Simulation::Simulation(SimulationParams params) : params_(params) { use_threads(); }
+
+void Simulation::use_threads() {
+  // The OpenMP thread count is a process-wide setting: apply this simulation's own at each step,
+  // so that simulations with different counts can run one after the other.
   if (params_.threads > 0) omp_set_num_threads(params_.threads);
-  thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto n = static_cast<std::size_t>(omp_get_max_threads());
+  if (thread_breaks_.size() < n) {
+    thread_breaks_.resize(n);
+    for (auto& tb : thread_breaks_) tb.reserve(64);
+  }
 }
 
 void Simulation::set_dt(double dt) {
@@ -40,7 +48,7 @@ void Simulation::prepare() {
   rebuild_neighbors();
   for (auto& s : structures) s.slots.assign(n * static_cast<std::size_t>(s.max_hits()), WallSlot{});
   block_sums_.assign(2 * ((n + reduction_block - 1) / reduction_block + 1), Vec3{});
-  for (auto& tb : thread_breaks_) tb.reserve(64);
+  use_threads();
   if (dt_ <= 0.0) dt_ = auto_time_step(*this).dt;
   compute_loads(0.0);  // loads at the initial state, with no increment of the stored springs
   prepared_ = true;
@@ -48,6 +56,7 @@ void Simulation::prepare() {
 
 void Simulation::step() {
   if (!prepared_) prepare();
+  use_threads();
   kick_drift();  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
   for (auto& s : structures) s.position += s.velocity * dt_;
   if (neighbors.needs_rebuild(particles)) rebuild_neighbors();
@@ -218,10 +227,10 @@ void Simulation::compute_contact_loads(double dt) {
     const double reach = ps.r[i] + ps.r[j];
     const double dist2 = norm2(d);
     if (dist2 >= reach * reach) {
-      if (nl.touching[k]) {
-        nl.touching[k] = 0;
-        nl.xi[k] = Vec3{};  // contact lost: its tangential history goes with it
-      }
+      // contact lost: its tangential history goes with it (also history kept for a pair that
+      // separated on a rebuild step, or that its bond had until it broke)
+      nl.touching[k] = 0;
+      if (!(nl.xi[k] == Vec3{})) nl.xi[k] = Vec3{};
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -375,6 +384,27 @@ Energies Simulation::energies() const {
     const double overlap = ps.r[i] + ps.r[j] - norm(ps.x[j] - ps.x[i]);
     if (overlap <= 0.0) continue;
     e.contact += 0.5 * c.kn * overlap * overlap + 0.5 * c.ks * norm2(neighbors.xi[k]);
+  }
+  for (const Structure& st : structures) {
+    std::visit(
+        [&](const auto& shape) {
+          constexpr int K = std::decay_t<decltype(shape)>::max_hits;
+          for (std::size_t p = 0; p < ps.size(); ++p) {
+            const Vec3 local = ps.x[p] - st.position;
+            if (!shape.bounds().near(local, ps.r[p])) continue;
+            WallHit hits[K];
+            const int nh = shape.contacts(local, ps.r[p], hits);
+            for (int h = 0; h < nh; ++h) {
+              e.contact += 0.5 * st.contact.kn * hits[h].overlap * hits[h].overlap;
+              for (int o = 0; o < K; ++o) {
+                const WallSlot& slot = st.slots[p * K + static_cast<std::size_t>(o)];
+                if (slot.feature == hits[h].feature)
+                  e.contact += 0.5 * st.contact.ks * norm2(slot.xi);
+              }
+            }
+          }
+        },
+        st.shape);
   }
   return e;
 }

@@ -85,6 +85,7 @@ class Simulation {
   [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
+  void use_threads();
   void kick_drift();
   void compute_loads(double dt_increment);
   void compute_bond_loads(double dt_increment);

@@ -1,4 +1,5 @@
-// Automatic time step from the stiffest translational and rotational mode.
+// Automatic time step from the stiffest mode (contact plus bond, translational and rotational),
+// the dashpots, and the duration of the shortest contact.
 #pragma once
 
 #include <cstdint>
@@ -8,20 +9,28 @@ namespace icedem {
 
 class Simulation;
 
+enum class StepLimit : std::uint8_t { translation, rotation, contact_duration };
+
 struct TimeStepEstimate {
-  double dt = 0.0;        // chosen step: safety x critical [s]
-  double critical = 0.0;  // 2 / omega_max [s]
+  double dt = 0.0;            // chosen step [s]
+  double critical = 0.0;      // stability limit of velocity Verlet with the dashpots [s]
+  double contact_time = 0.0;  // shortest contact duration pi sqrt(m_eff / Kn) [s]
   double safety = 0.0;
-  bool rotational = false;     // the limiting mode is rotational
+  int steps_per_contact = 0;
+  StepLimit limit = StepLimit::translation;
   std::uint32_t particle = 0;  // the particle with the stiffest mode
   [[nodiscard]] std::string describe() const;
 };
 
-// Upper bound on each particle's highest natural frequency by Gershgorin's theorem: a particle of
-// mass m tied by springs of total stiffness K to neighbours that may move against it has
-// omega^2 <= 2 K / m. K sums, over its bonds and current contact candidates, the larger of the
-// normal and shear stiffness (plus, for rotation, the bending/twisting stiffness and the shear
-// stiffness times the squared lever arm), and one contact with the stiffest structure.
-TimeStepEstimate auto_time_step(const Simulation& sim, double safety = 0.5);
+// dt = min(safety x critical, contact_time / steps_per_contact).
+//  critical: the largest natural frequency is bounded by Gershgorin's theorem on the mass-weighted
+//  stiffness matrix (each degree of freedom's row: its own stiffness plus the couplings to the
+//  neighbours' translations and, through the lever arm, rotations), over every bond, every
+//  contact candidate, at least one particle contact per particle and one contact with the
+//  stiffest structure; velocity Verlet with a dashpot of damping ratio zeta is stable for
+//  omega dt <= 2 (sqrt(1 + zeta^2) - zeta), with the largest zeta of all the laws.
+//  contact_time: so that a collision is resolved by enough steps for its restitution.
+TimeStepEstimate auto_time_step(const Simulation& sim, double safety = 0.5,
+                                int steps_per_contact = 10);
 
 }  // namespace icedem

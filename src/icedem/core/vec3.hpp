@@ -56,20 +56,21 @@ inline bool is_finite(const Vec3& a) {
 // Component of a perpendicular to the unit vector n.
 constexpr Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
 
-// Projects a stored shear vector onto the plane normal to n and restores its previous magnitude
-// (Potyondy & Cundall 2004: stored shear quantities follow the rotating contact plane).
-inline Vec3 rotate_into_plane(const Vec3& a, const Vec3& n) {
+// Carries a stored shear vector with the contact: turns it by the angle `turn` about the unit
+// normal n (the pair's rigid spin over the step), projects it onto the plane normal to n and
+// restores its length (Potyondy & Cundall 2004: stored shear quantities follow the contact plane).
+inline Vec3 follow_contact_plane(const Vec3& a, const Vec3& n, double turn = 0.0) {
   const double before = norm2(a);
   if (before == 0.0) return a;
-  const double an = dot(a, n);
-  const Vec3 t = a - an * n;
-  // |t|^2 = before (1 - e) with e = an^2 / before; the rescale factor is (1 - e)^(-1/2). The
-  // normal drifts little in one step, so e is tiny and the series (error below e^3 ~ 1e-18 for
-  // e < 1e-6) saves a square root and a division in the innermost loops.
-  const double e = an * an / before;
-  if (e < 1e-6) return t * (1.0 + e * (0.5 + 0.375 * e));
-  if (e >= 1.0) return Vec3{};
-  return t * (1.0 / std::sqrt(1.0 - e));
+  Vec3 t = a + turn * cross(n, a);
+  t -= dot(t, n) * n;
+  const double after = norm2(t);
+  if (after == 0.0) return Vec3{};
+  // rescale by (after / before)^(-1/2); the contact plane moves little in one step, so the series
+  // in e = 1 - after / before (error below e^3 ~ 1e-18 for |e| < 1e-6) saves a square root
+  const double e = 1.0 - after / before;
+  if (std::fabs(e) < 1e-6) return t * (1.0 + e * (0.5 + 0.375 * e));
+  return t * std::sqrt(before / after);
 }
 
 }  // namespace icedem

@@ -29,8 +29,7 @@ struct LinearContactLaw {
     const double fn = std::fmax(0.0, kn * overlap - cn * vn);  // no tension
     const Vec3 vt = vrel - vn * n;
     // carry the spring with the rotating contact plane, then load it by this step's slip
-    xi += (spin * dt) * cross(n, xi);
-    xi = rotate_into_plane(xi, n) + vt * dt;
+    xi = follow_contact_plane(xi, n, spin * dt) + vt * dt;
     const double ct = 2.0 * zeta * root_m * std::sqrt(ks);
     Vec3 ft = -ks * xi - ct * vt;
     const double ft2 = norm2(ft);

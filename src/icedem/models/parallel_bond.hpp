@@ -64,8 +64,8 @@ struct ParallelBondLaw {
 
     // rotate the stored shear quantities with the pair and into the current contact plane
     const double turn = spin * dt;
-    s.fs = rotate_into_plane(s.fs + turn * cross(n, s.fs), n);
-    s.ms = rotate_into_plane(s.ms + turn * cross(n, s.ms), n);
+    s.fs = follow_contact_plane(s.fs, n, turn);
+    s.ms = follow_contact_plane(s.ms, n, turn);
 
     const double vn = dot(vrel, n);  // > 0 when separating
     const Vec3 vt = vrel - vn * n;

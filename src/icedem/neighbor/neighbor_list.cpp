@@ -22,6 +22,14 @@ bool NeighborList::needs_rebuild(const ParticleStore& ps) const {
 
 void NeighborList::bin_particles(const ParticleStore& ps) {
   const std::size_t n = ps.size();
+  if (n == 0) {  // nothing to bin (and no bounds to take)
+    origin_ = {};
+    nx_ = ny_ = nz_ = 1;
+    cell_of_.clear();
+    cell_start_.assign(2, 0);
+    cell_items_.clear();
+    return;
+  }
   Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
           std::numeric_limits<double>::infinity()};
   Vec3 hi = -lo;
