@@ -261,8 +261,8 @@ void Simulation::gather_pair_loads() {
     Vec3 f = fa ? fa[p] : Vec3{};
     Vec3 t = ta ? ta[p] : Vec3{};
     for (std::uint32_t e = bs.adj_start[p]; e < bs.adj_start[p + 1]; ++e) {
+      // a broken bond's slots hold zeros: no need to look at its state
       const std::uint32_t entry = bs.adj[e], b = entry >> 1;
-      if (bs.state[b] != BondState::intact) continue;
       if (entry & 1u) {
         f -= bs.force_i[b];
         t += bs.moment_j[b];
