@@ -55,10 +55,14 @@ int run_demo(const DemoOpts& o) {
   sheet.origin = {0.0, -0.6 + 0.5 * d, 0.5 * d - floating_draft(0.5 * d, 920.0, 1000.0)};
   const SheetInfo info = make_sheet(sheet, sim.particles);
   bond_touching_pairs(sim.particles, sim.bonds, 1e-6 * d);
+  // tank-like boundaries (physics-notes section 4): far edge held in x, side edges held in y,
+  // vertical motion free everywhere
+  const auto cols = static_cast<std::uint32_t>(info.columns);
+  const auto rows = static_cast<std::uint32_t>(info.rows);
   for (std::uint32_t p = 0; p < info.count; ++p) {
-    if (static_cast<int>(p % static_cast<std::uint32_t>(info.columns)) == info.columns - 1) {
-      sim.particles.held[p] = dof::translation;  // far edge held
-    }
+    const std::uint32_t c = p % cols, r = p / cols;
+    if (c == cols - 1) sim.particles.held[p] |= dof::tx;
+    if (r == 0 || r == rows - 1) sim.particles.held[p] |= dof::ty;
   }
   Structure cone{"cone",
                  Revolved::cone(0.61, 60.0, 0.25, 0.45, 0.0),
