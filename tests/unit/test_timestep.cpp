@@ -12,6 +12,14 @@ using namespace icedem;
 using namespace icedem::testing;
 
 namespace {
+// Two touching spheres joined by an unbreakable, undamped bond, no gravity.
+std::unique_ptr<Simulation> touching_bonded_pair() {
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
+  prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
+  return two_spheres(prm, kD, true);
+}
+
 // Largest ratio E(t) / E(0) over `steps` steps of an undamped compressed bonded pair with a
 // spin and a shear, integrated at `factor` x the stability limit.
 double energy_growth(double ks_over_kn, double factor, int steps = 20000) {
@@ -69,10 +77,7 @@ TEST(TimeStep, DampedImpactsAtTheAutomaticStepNeverGainEnergy) {
 }
 
 TEST(TimeStep, DescribesTheLimit) {
-  SimulationParams prm = no_gravity();
-  prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
-  prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
-  auto sim = two_spheres(prm, kD, true);
+  auto sim = touching_bonded_pair();
   sim->prepare();
   const TimeStepEstimate stable = auto_time_step(*sim, 0.5, 0);
   EXPECT_EQ(stable.limit, StepLimit::translation);
@@ -87,10 +92,7 @@ TEST(TimeStep, DescribesTheLimit) {
 }
 
 TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {
-  SimulationParams prm = no_gravity();
-  prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
-  prm.bond = {2.5e6, 2.5e5, 1e30, 1e30, 0.0};
-  auto sim = two_spheres(prm, kD, true);
+  auto sim = touching_bonded_pair();
   sim->prepare();
   for (int s = 0; s < 10; ++s) sim->step();
   sim->particles.v[1].y = std::numeric_limits<double>::quiet_NaN();  // as a blow-up leaves it

@@ -11,17 +11,6 @@
 
 namespace icedem {
 
-// Section properties of a bond disc of radius rb [paper Eq. 2].
-struct BondSection {
-  double area;     // A = pi Rb^2 [m^2]
-  double inertia;  // I = pi Rb^4 / 4 [m^4]
-  double polar;    // J = pi Rb^4 / 2 [m^4]
-  static BondSection of(double rb) {
-    const double a = std::numbers::pi * rb * rb;
-    return {a, 0.25 * a * rb * rb, 0.5 * a * rb * rb};
-  }
-};
-
 struct BondElasticState {
   double fn;  // normal force, tension positive [N]
   Vec3 fs;    // shear force on j [N]
