@@ -62,7 +62,7 @@ void Simulation::step() {
   if (neighbors.needs_rebuild(particles)) rebuild_neighbors();
   time_ += dt_;
   ++step_;
-  compute_loads(dt_);  // bonds first: a bond broken now is a plain contact from the next step
+  compute_loads(dt_);  // bonds first: a bond broken now is already a plain contact in this step
   kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
 }
 
