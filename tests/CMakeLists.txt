@@ -36,6 +36,14 @@ add_test(NAME cli.demo_help COMMAND icedem demo --help)
 set_tests_properties(cli.demo_help PROPERTIES PASS_REGULAR_EXPRESSION "--duration")
 add_test(NAME cli.bad_option_exit_2
          COMMAND sh -c "\"$1\" bench --nx -5; test $? -eq 2" sh $<TARGET_FILE:icedem>)
+add_test(NAME cli.demo_time_step_override
+         COMMAND sh -c "\"$1\" demo --out \"$2\" --force --duration 0.002 --time-step 1e-5"
+                 sh $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/demo-override)
+set_tests_properties(cli.demo_time_step_override PROPERTIES
+  PASS_REGULAR_EXPRESSION "time step 1e-05 s \\(set; the automatic choice would be")
+add_test(NAME cli.demo_refuses_to_overwrite
+         COMMAND sh -c "mkdir -p \"$2\"; \"$1\" demo --out \"$2\" --duration 0.001; test $? -eq 2"
+                 sh $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/demo-existing)
 add_test(NAME cli.bench_json COMMAND icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
 set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"particle_steps_per_s\".*\"state_hash\"")

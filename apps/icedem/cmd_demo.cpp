@@ -26,6 +26,7 @@ namespace {
 struct DemoOpts {
   std::string out = "demo-out";
   double duration = 2.0;
+  double time_step = 0.0;  // 0: automatic
   int threads = 0;
   bool force = false, quiet = false;
 };
@@ -74,9 +75,17 @@ int run_demo(const DemoOpts& o) {
                  0,
                  {}};
   const std::size_t ic = sim.add_structure(std::move(cone));
+  if (o.time_step > 0.0) sim.set_dt(o.time_step);
   sim.prepare();
-  const TimeStepEstimate est = auto_time_step(sim);
-  if (!o.quiet) std::cerr << est.describe() << "\n";
+  if (!o.quiet) {
+    const TimeStepEstimate est = auto_time_step(sim);
+    if (o.time_step > 0.0) {
+      std::cerr << fmt::format("time step {:.4g} s (set; the automatic choice would be {:.4g} s)\n",
+                               sim.dt(), est.dt);
+    } else {
+      std::cerr << est.describe() << "\n";
+    }
+  }
 
   auto forces = fmt::output_file((fs::path(o.out) / "forces.csv").string());
   forces.print("time_s,cone_Fx_N,cone_Fy_N,cone_Fz_N,cone_Mx_Nm,cone_My_Nm,cone_Mz_Nm,contacts\n");
@@ -145,6 +154,8 @@ void add_demo_command(CLI::App& app, Action& run) {
   auto* cmd = app.add_subcommand("demo", "Small demonstration run: a cone breaking a bonded sheet");
   auto o = std::make_shared<DemoOpts>();
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("--time-step", o->time_step, "Time step [s] (default: automatic, printed)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--duration", o->duration, "Simulated time [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
