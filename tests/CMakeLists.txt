@@ -8,6 +8,7 @@ add_executable(icedem_tests
   unit/test_mesh.cpp
   unit/test_stl.cpp
   unit/test_timestep.cpp
+  unit/test_sheet.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp

@@ -51,20 +51,16 @@ int run_demo(const DemoOpts& o) {
   sheet.width = 1.2;
   sheet.thickness = d;
   sheet.diameter = d;
-  // floating at its hydrostatic draft (26.5 mm of 32 mm for 920 in 1000 kg/m^3), so it starts at
-  // rest
-  sheet.origin = {0.0, -0.6 + 0.5 * d, 0.5 * d - floating_draft(0.5 * d, 920.0, 1000.0)};
+  sheet.origin = {0.0, -0.6 + 0.5 * d, 0.0};
   const SheetInfo info = make_sheet(sheet, sim.particles);
   bond_touching_pairs(sim.particles, sim.bonds, 1e-6 * d);
+  // floating at its hydrostatic draft (26.5 mm of 32 mm for 920 in 1000 kg/m^3): starts at rest
+  float_sheet(sim.particles, info.first, info.count, prm.water);
   // tank-like boundaries (physics-notes section 4): far edge held in x, side edges held in y,
   // vertical motion free everywhere
-  const auto cols = static_cast<std::uint32_t>(info.columns);
-  const auto rows = static_cast<std::uint32_t>(info.rows);
-  for (std::uint32_t p = 0; p < info.count; ++p) {
-    const std::uint32_t c = p % cols, r = p / cols;
-    if (c == cols - 1) sim.particles.held[p] |= dof::tx;
-    if (r == 0 || r == rows - 1) sim.particles.held[p] |= dof::ty;
-  }
+  apply_edge(sim.particles, info, d, Edge::x_max, EdgeCondition::roller);
+  apply_edge(sim.particles, info, d, Edge::y_min, EdgeCondition::roller);
+  apply_edge(sim.particles, info, d, Edge::y_max, EdgeCondition::roller);
   Structure cone{"cone",
                  Revolved::cone(0.61, 60.0, 0.25, 0.45, 0.0),
                  {-0.33, 0.0, 0.0},

@@ -2,14 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace icedem {
+
+namespace {
+// Portable uniform number in [-1, 1) (the standard distributions differ between libraries).
+double uniform_pm1(std::mt19937_64& gen) {
+  return static_cast<double>(gen() >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+}
+}  // namespace
 
 SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   const double d = spec.diameter;
   if (!(d > 0.0) || !(spec.length >= d) || !(spec.width >= d) || !(spec.density > 0.0)) {
     throw std::invalid_argument("sheet needs D > 0, length and width >= D, density > 0");
+  }
+  if (!(spec.size_dispersion >= 0.0 && spec.size_dispersion < 0.5)) {
+    throw std::invalid_argument("size dispersion must lie in [0, 0.5)");
+  }
+  if (!(spec.position_jitter >= 0.0 && spec.position_jitter < 0.25)) {
+    throw std::invalid_argument("position jitter must lie in [0, 0.25)");
   }
   const bool hex = spec.packing == Packing::hexagonal;
   const double row_pitch = hex ? d * std::sqrt(3.0) / 2.0 : d;
@@ -18,18 +33,85 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   info.columns = static_cast<int>(std::floor(spec.length / d + 1e-9));
   info.rows = 1 + static_cast<int>(std::floor((spec.width - d) / row_pitch + 1e-9));
   info.layers = std::max(1, static_cast<int>(std::lround(spec.thickness / d)));
+  info.lo = spec.origin;
+  info.hi = spec.origin + Vec3{(info.columns - 1) * d, (info.rows - 1) * row_pitch,
+                               (info.layers - 1) * d};
+  std::mt19937_64 gen(spec.seed);
   for (int l = 0; l < info.layers; ++l) {
     for (int r = 0; r < info.rows; ++r) {
       const bool shifted = hex && (r % 2 == 1);
       const int cols = shifted ? info.columns - 1 : info.columns;
       for (int c = 0; c < cols; ++c) {
-        const Vec3 p = spec.origin + Vec3{(c + (shifted ? 0.5 : 0.0)) * d, r * row_pitch, l * d};
-        ps.add(p, 0.5 * d, spec.density);
+        Vec3 p = spec.origin + Vec3{(c + (shifted ? 0.5 : 0.0)) * d, r * row_pitch, l * d};
+        double radius = 0.5 * d;
+        if (spec.size_dispersion > 0.0) radius *= 1.0 + spec.size_dispersion * uniform_pm1(gen);
+        if (spec.position_jitter > 0.0) {
+          p.x += spec.position_jitter * d * uniform_pm1(gen);
+          p.y += spec.position_jitter * d * uniform_pm1(gen);
+        }
+        ps.add(p, radius, spec.density);
       }
     }
   }
   info.count = static_cast<std::uint32_t>(ps.size()) - info.first;
   return info;
+}
+
+std::size_t apply_edge(ParticleStore& ps, const SheetInfo& info, double diameter, Edge edge,
+                       EdgeCondition condition) {
+  if (condition == EdgeCondition::free) return 0;
+  const bool on_x = edge == Edge::x_min || edge == Edge::x_max;
+  const std::uint8_t mask =
+      condition == EdgeCondition::held ? dof::translation : (on_x ? dof::tx : dof::ty);
+  std::size_t n = 0;
+  for (std::uint32_t p = info.first; p < info.first + info.count; ++p) {
+    // the lattice site, not the jittered position, decides which line a particle belongs to
+    const Vec3& x = ps.x0[p];
+    const double coord = on_x ? x.x : x.y;
+    const double edge_coord = edge == Edge::x_min   ? info.lo.x
+                              : edge == Edge::x_max ? info.hi.x
+                              : edge == Edge::y_min ? info.lo.y
+                                                    : info.hi.y;
+    if (std::fabs(coord - edge_coord) < 0.5 * diameter) {
+      ps.held[p] |= mask;
+      ++n;
+    }
+  }
+  return n;
+}
+
+double float_sheet(ParticleStore& ps, std::uint32_t first, std::uint32_t count,
+                   const WaterLaw& water) {
+  if (count == 0) return 0.0;
+  double mass = 0.0, zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
+  for (std::uint32_t p = first; p < first + count; ++p) {
+    mass += ps.m[p];
+    zlo = std::min(zlo, ps.x[p].z - ps.r[p]);
+    zhi = std::max(zhi, ps.x[p].z + ps.r[p]);
+  }
+  if (!(water.density > 0.0)) throw std::invalid_argument("water density must be positive");
+  // displaced mass after shifting everything by s; increases as s decreases
+  auto displaced = [&](double s) {
+    double v = 0.0;
+    for (std::uint32_t p = first; p < first + count; ++p) {
+      v += WaterLaw::cap_volume(ps.r[p], water.level - (ps.x[p].z + s - ps.r[p]));
+    }
+    return water.density * v;
+  };
+  double hi = water.level - zlo, lo = water.level - zhi;  // fully dry ... fully submerged
+  if (displaced(lo) < mass) {
+    throw std::invalid_argument("the sheet is denser than the water: it cannot float");
+  }
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (displaced(mid) > mass ? lo : hi) = mid;
+  }
+  const double shift = 0.5 * (lo + hi);
+  for (std::uint32_t p = first; p < first + count; ++p) {
+    ps.x[p].z += shift;
+    ps.x0[p].z += shift;
+  }
+  return shift;
 }
 
 }  // namespace icedem

@@ -1,10 +1,12 @@
-// Level-ice sheet generator: regular packings of equal spheres.
+// Level-ice sheet generator: regular packings of spheres, optionally with size dispersion and
+// position jitter, edge conditions, and hydrostatic placement.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "icedem/core/particles.hpp"
+#include "icedem/models/water.hpp"
 
 namespace icedem {
 
@@ -18,15 +20,40 @@ struct SheetSpec {
   double density = 920.0;   // [kg/m^3]
   Packing packing = Packing::square;
   Vec3 origin;  // centre of the first particle [m]
+  // Each radius is D/2 (1 + size_dispersion u), u uniform in [-1, 1], in [0, 0.5) [-].
+  double size_dispersion = 0.0;
+  // Each centre moves in x and y by position_jitter D u, u uniform in [-1, 1], in [0, 0.25) [-].
+  double position_jitter = 0.0;
+  std::uint64_t seed = 1;  // of the dispersion and jitter
 };
 
 struct SheetInfo {
   std::uint32_t first = 0, count = 0;  // particle index range
   int columns = 0, rows = 0, layers = 0;
+  Vec3 lo, hi;  // bounds of the lattice sites (before jitter) [m]
 };
 
 // Adds the sheet's particles to ps: columns along x at spacing D, rows along y at spacing D
 // (square) or D sqrt(3)/2 with every other row shifted by D/2 (hexagonal), layers stacked at D.
+// Throws std::invalid_argument for a non-positive size or an out-of-range dispersion or jitter.
 SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps);
+
+enum class Edge : std::uint8_t { x_min, x_max, y_min, y_max };
+enum class EdgeCondition : std::uint8_t {
+  free,    // no constraint
+  roller,  // held normal to the edge (x for the x edges, y for the y edges), free along it and up
+  held,    // all translation held
+};
+
+// Applies the condition to the particles of the sheet's outermost lattice line on that edge
+// (those whose site lies within D/2 of the edge); returns how many were constrained.
+std::size_t apply_edge(ParticleStore& ps, const SheetInfo& info, double diameter, Edge edge,
+                       EdgeCondition condition);
+
+// Moves the particles [first, first + count) vertically, together, to hydrostatic equilibrium in
+// the still water of `water` (weight = buoyancy of all submerged caps); returns the shift [m].
+// For one layer this places every particle at its floating draft.
+double float_sheet(ParticleStore& ps, std::uint32_t first, std::uint32_t count,
+                   const WaterLaw& water);
 
 }  // namespace icedem
