@@ -37,6 +37,9 @@ class TriangleMesh {
   // their count. One contact per touched flat or convex patch (duplicates on shared edges and
   // vertices are merged), one per face in a concave valley; ordered by triangle index (feature).
   // Const, allocation-free and safe to call from many threads at once.
+  // Known limit: at a shallow concave crease (opening wider than 90 degrees) an edge contact on
+  // the crease is dropped while the sphere's centre projects onto the neighbouring face only, so
+  // the contact force may jump by the difference of the two overlaps when the projection crosses.
   int contacts(const Vec3& c, double r, WallHit* out) const;
 
  private:
