@@ -34,8 +34,8 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   info.rows = 1 + static_cast<int>(std::floor((spec.width - d) / row_pitch + 1e-9));
   info.layers = std::max(1, static_cast<int>(std::lround(spec.thickness / d)));
   info.lo = spec.origin;
-  info.hi = spec.origin + Vec3{(info.columns - 1) * d, (info.rows - 1) * row_pitch,
-                               (info.layers - 1) * d};
+  info.hi = spec.origin +
+            Vec3{(info.columns - 1) * d, (info.rows - 1) * row_pitch, (info.layers - 1) * d};
   std::mt19937_64 gen(spec.seed);
   for (int l = 0; l < info.layers; ++l) {
     for (int r = 0; r < info.rows; ++r) {
