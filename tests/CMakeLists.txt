@@ -48,3 +48,6 @@ add_test(NAME cli.demo_refuses_to_overwrite
 add_test(NAME cli.bench_json COMMAND icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
 set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"particle_steps_per_s\".*\"state_hash\"")
+
+# the code follows .clang-format
+add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-format.sh)
