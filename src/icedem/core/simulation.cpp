@@ -109,6 +109,31 @@ inline void add_masked(Vec3& v, const Vec3& dv, std::uint8_t held, std::uint8_t 
 }
 }  // namespace
 
+// Geometry and relative motion of a sphere pair at its contact point (the middle of the overlap,
+// or of the gap for a bond), shared by the bond and the contact loop.
+struct PairKinematics {
+  Vec3 n;          // unit normal from i to j
+  double overlap;  // r_i + r_j - distance [m] (negative: a gap)
+  Vec3 ci, cj;     // contact point relative to the centres of i and j [m]
+  Vec3 vrel;       // velocity of j's material point relative to i's there [m/s]
+  double spin;     // rate of rigid rotation of the pair about n [rad/s]
+};
+
+inline PairKinematics pair_kinematics(const ParticleStore& ps, std::uint32_t i, std::uint32_t j,
+                                      const Vec3& d, double dist) {
+  PairKinematics k;
+  k.n = d * (1.0 / dist);
+  k.overlap = ps.r[i] + ps.r[j] - dist;
+  k.ci = k.n * (ps.r[i] - 0.5 * k.overlap);
+  k.cj = k.ci - d;
+  k.vrel = ps.v[j] + cross(ps.w[j], k.cj) - ps.v[i] - cross(ps.w[i], k.ci);
+  k.spin = 0.5 * dot(ps.w[i] + ps.w[j], k.n);
+  return k;
+}
+
+// Square root of the effective mass 1 / (1/m_i + 1/m_j) (for the dashpots) [kg^0.5].
+inline double root_effective(double inv_a, double inv_b) { return 1.0 / std::sqrt(inv_a + inv_b); }
+
 void Simulation::kick_drift() {
   ParticleStore& ps = particles;
   const std::size_t n = ps.size();
@@ -157,19 +182,13 @@ void Simulation::compute_bond_loads(double dt) {
     if (bs.state[b] != BondState::intact) continue;
     const std::uint32_t i = bs.i[b], j = bs.j[b];
     const Vec3 d = ps.x[j] - ps.x[i];
-    const double dist = norm(d);
-    const Vec3 n = d * (1.0 / dist);
-    const double overlap = ps.r[i] + ps.r[j] - dist;
-    const Vec3 c = ps.x[i] + n * (ps.r[i] - 0.5 * overlap);  // bond centre, mid-gap
-    const Vec3 ci = c - ps.x[i], cj = c - ps.x[j];
-    const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
+    const PairKinematics k = pair_kinematics(ps, i, j, d, norm(d));
     const Vec3 dw = ps.w[j] - ps.w[i];
-    const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
-    // square roots of the effective mass and inertia, for the dashpots only
-    const double root_m = damped ? 1.0 / std::sqrt(ps.inv_m[i] + ps.inv_m[j]) : 0.0;
-    const double root_i = law.zeta > 0.0 ? 1.0 / std::sqrt(ps.inv_i[i] + ps.inv_i[j]) : 0.0;
+    const double root_m = damped ? root_effective(ps.inv_m[i], ps.inv_m[j]) : 0.0;
+    const double root_i = law.zeta > 0.0 ? root_effective(ps.inv_i[i], ps.inv_i[j]) : 0.0;
     BondElasticState s{bs.fn[b], bs.fs[b], bs.mn[b], bs.ms[b]};
-    const BondLoads loads = law.update(n, vrel, dw, spin, bs.radius[b], root_m, root_i, dt, s);
+    const BondLoads loads =
+        law.update(k.n, k.vrel, dw, k.spin, bs.radius[b], root_m, root_i, dt, s);
     BreakMode mode{};
     BondStress st{};
     if (law.fails(s, bs.radius[b], st, mode)) {
@@ -180,8 +199,8 @@ void Simulation::compute_bond_loads(double dt) {
       bs.force_i[b] = bs.moment_i[b] = bs.moment_j[b] = Vec3{};
       if (bs.pair[b] != NeighborList::no_pair) nl.bonded[bs.pair[b]] = 0;  // now a plain contact
       thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
-          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, c, st.sigma,
-           st.tau});
+          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, ps.x[i] + k.ci,
+           st.sigma, st.tau});
       any_break = true;
       continue;
     }
@@ -191,16 +210,16 @@ void Simulation::compute_bond_loads(double dt) {
     bs.ms[b] = s.ms;
     Vec3 fj = loads.force_j;
     // the contact spring acting in parallel with the bond (PFC linear parallel-bond model)
-    if (const std::uint32_t k = bs.pair[b]; k != NeighborList::no_pair) {
-      if (overlap > 0.0) {
-        fj += contact.force(n, overlap, vrel, spin, root_m, dt, nl.xi[k]);
+    if (const std::uint32_t pair = bs.pair[b]; pair != NeighborList::no_pair) {
+      if (k.overlap > 0.0) {
+        fj += contact.force(k.n, k.overlap, k.vrel, k.spin, root_m, dt, nl.xi[pair]);
       } else {
-        nl.xi[k] = Vec3{};
+        nl.xi[pair] = Vec3{};
       }
     }
     bs.force_i[b] = -fj;
-    bs.moment_j[b] = loads.moment_j + cross(cj, fj);
-    bs.moment_i[b] = -loads.moment_j - cross(ci, fj);
+    bs.moment_j[b] = loads.moment_j + cross(k.cj, fj);
+    bs.moment_i[b] = -loads.moment_j - cross(k.ci, fj);
   }
   if (any_break) {
     // thread-count independent order: by bond index
@@ -233,19 +252,13 @@ void Simulation::compute_contact_loads(double dt) {
       if (!(nl.xi[k] == Vec3{})) nl.xi[k] = Vec3{};
       continue;
     }
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = d * (1.0 / dist);
-    const double overlap = reach - dist;
-    const Vec3 ci = n * (ps.r[i] - 0.5 * overlap);
-    const Vec3 cj = ci - d;
-    const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
-    const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
-    const double root_m = law.zeta > 0.0 ? 1.0 / std::sqrt(ps.inv_m[i] + ps.inv_m[j]) : 0.0;
-    const Vec3 fj = law.force(n, overlap, vrel, spin, root_m, dt, nl.xi[k]);
+    const PairKinematics pk = pair_kinematics(ps, i, j, d, std::sqrt(dist2));
+    const double root_m = law.zeta > 0.0 ? root_effective(ps.inv_m[i], ps.inv_m[j]) : 0.0;
+    const Vec3 fj = law.force(pk.n, pk.overlap, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;
     nl.force_i[k] = -fj;
-    nl.moment_i[k] = -cross(ci, fj);
-    nl.moment_j[k] = cross(cj, fj);
+    nl.moment_i[k] = -cross(pk.ci, fj);
+    nl.moment_j[k] = cross(pk.cj, fj);
   }
 }
 
