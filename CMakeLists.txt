@@ -30,6 +30,11 @@ if(ICEDEM_SANITIZE)
   target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# the report script is built into the program (icedem report runs it with Python)
+file(READ apps/icedem/report.py ICEDEM_REPORT_SCRIPT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/icedem/report.py)
+configure_file(apps/icedem/report_script.cpp.in ${CMAKE_BINARY_DIR}/generated/report_script.cpp
+               @ONLY)
 configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/version.hpp @ONLY)
 
 add_library(icedem_core STATIC
@@ -69,6 +74,8 @@ add_executable(icedem
   apps/icedem/main.cpp
   apps/icedem/cmd_bench.cpp
   apps/icedem/cmd_run.cpp
+  apps/icedem/cmd_report.cpp
+  ${CMAKE_BINARY_DIR}/generated/report_script.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
 

@@ -15,6 +15,7 @@ add_executable(icedem_tests
   unit/test_peaks.cpp
   unit/test_psd.cpp
   unit/test_iso19906.cpp
+  unit/test_failure_summary.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -131,7 +132,54 @@ add_test(NAME cli.analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.s
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 set_tests_properties(cli.analyze PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
+# `icedem report`: its script needs Python 3.11 with matplotlib and numpy (Debian's
+# python3-matplotlib, python3-numpy: the system interpreter, as for VTK above)
+if(NOT ICEDEM_PLOT_PYTHON)
+  foreach(candidate IN ITEMS "${Python3_EXECUTABLE}" /usr/bin/python3)
+    execute_process(COMMAND "${candidate}" -c "import tomllib, matplotlib, numpy"
+                    RESULT_VARIABLE plot_import OUTPUT_QUIET ERROR_QUIET)
+    if(plot_import EQUAL 0)
+      set(ICEDEM_PLOT_PYTHON "${candidate}" CACHE FILEPATH
+          "Python interpreter with matplotlib and numpy, for the report tests")
+      break()
+    endif()
+  endforeach()
+endif()
+if(NOT ICEDEM_PLOT_PYTHON)
+  message(WARNING "No Python interpreter here imports matplotlib and numpy: the report test "
+                  "will fail until they are installed (tools/setup.sh)")
+  set(ICEDEM_PLOT_PYTHON "${Python3_EXECUTABLE}")
+endif()
+add_test(NAME cli.report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
+set_tests_properties(cli.report PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME cli.check_hsva_1010
          COMMAND icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml)
 set_tests_properties(cli.check_hsva_1010 PROPERTIES PASS_REGULAR_EXPRESSION
   "# model: 38844 particles \\(249 columns x 156 rows x 1 layers, 0.03203 m thick\\), 77283 bonds")
+
+# Slow validation (label "slow", not in the default suite; ctest --preset slow, after a release
+# build): the shortened HSVA test 1010 case against the tank's figures, and the same case with the
+# time step halved against it. About 10 + 20 minutes on two cores.
+set(hsva_dir ${CMAKE_CURRENT_BINARY_DIR}/validation-hsva-1010)
+set(check_hsva ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_hsva.py)
+add_test(NAME validation.hsva_1010_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/hsva_run.sh $<TARGET_FILE:icedem>
+                 ${PROJECT_SOURCE_DIR} ${hsva_dir}/base)
+add_test(NAME validation.hsva_1010_dt_half_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/hsva_run.sh $<TARGET_FILE:icedem>
+                 ${PROJECT_SOURCE_DIR} ${hsva_dir}/dt_half --set run.time_step_safety=0.25)
+set_tests_properties(validation.hsva_1010_run PROPERTIES FIXTURES_SETUP hsva_base)
+set_tests_properties(validation.hsva_1010_dt_half_run PROPERTIES FIXTURES_SETUP hsva_dt_half)
+add_test(NAME validation.hsva_1010_targets COMMAND ${Python3_EXECUTABLE} ${check_hsva} ${hsva_dir}/base)
+set_tests_properties(validation.hsva_1010_targets PROPERTIES FIXTURES_REQUIRED hsva_base)
+add_test(NAME validation.hsva_1010_time_step_halved
+         COMMAND ${Python3_EXECUTABLE} ${check_hsva} ${hsva_dir}/base --compare ${hsva_dir}/dt_half)
+set_tests_properties(validation.hsva_1010_time_step_halved PROPERTIES
+                     FIXTURES_REQUIRED "hsva_base;hsva_dt_half")
+set_tests_properties(validation.hsva_1010_run validation.hsva_1010_dt_half_run
+                     validation.hsva_1010_targets validation.hsva_1010_time_step_halved
+                     PROPERTIES LABELS slow TIMEOUT 5400)
+set_tests_properties(validation.hsva_1010_targets validation.hsva_1010_time_step_halved
+                     PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")

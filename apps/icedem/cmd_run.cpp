@@ -58,6 +58,7 @@ const std::set<std::string> output_names{"scenario.resolved.toml",
                                          "snapshots.pvd.tmp",
                                          "peaks.csv",
                                          "psd.csv",
+                                         "load.csv",
                                          "analysis.json",
                                          "report"};
 
@@ -178,13 +179,21 @@ void thickness_note(const Model& m, const Scenario& s) {
   }
 }
 
+// The load record of a run folder analysed, with how its bonds failed.
+LoadAnalysis analyze_folder(const std::string& dir, const Scenario& s) {
+  const LoadRecord record =
+      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
+  LoadAnalysis a = analyze_load(record, s);
+  const fs::path breaks = fs::path(dir) / "breaks.csv";
+  if (fs::exists(breaks)) a.failure = summarize_failure(breaks.string(), s, a.structure);
+  return a;
+}
+
 // Analyses the ice-load record of a run folder; a record too short to analyse is reported, not
 // an error of the run.
 void run_analysis(const std::string& dir, const Scenario& s, bool quiet) {
   try {
-    const LoadRecord record =
-        read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
-    const LoadAnalysis a = analyze_load(record, s);
+    const LoadAnalysis a = analyze_folder(dir, s);
     write_load_analysis(dir, a, s);
     if (!quiet) {
       std::string iso;
@@ -271,8 +280,10 @@ void Run::open_outputs() {
     }
     head.append(",broken_bonds\n");
     std::fputs(head.c_str(), forces_);
-    std::fputs("time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa\n",
-               breaks_);
+    std::fputs(
+        "time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa,bending_sigma_"
+        "Pa\n",
+        breaks_);
   }
 }
 
@@ -292,10 +303,10 @@ void Run::write_new_breaks() {
   const auto& br = sim().breaks;
   for (std::size_t k = st_.breaks_written; k < br.size(); ++k) {
     const BondBreak& b = br[k];
-    fmt::print(breaks_, "{:.6f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", b.time,
+    fmt::print(breaks_, "{:.6f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", b.time,
                b.step, b.bond, b.particle_i, b.particle_j,
                b.mode == BreakMode::tension ? "tension" : "shear", b.location.x, b.location.y,
-               b.location.z, b.sigma, b.tau);
+               b.location.z, b.sigma, b.tau, b.sigma_bending);
   }
   st_.breaks_written = br.size();
 }
@@ -617,9 +628,7 @@ int analyze_run(const AnalyzeOpts& o) {
         {"analysis.reference", toml_string(fs::absolute(o.reference).lexically_normal().string())});
   }
   const Scenario s = load_scenario(resolved.string(), overrides);
-  const LoadRecord record =
-      read_load_record((fs::path(o.dir) / "forces.csv").string(), s.analysis.structure);
-  const LoadAnalysis a = analyze_load(record, s);
+  const LoadAnalysis a = analyze_folder(o.dir, s);
   write_load_analysis(o.dir, a, s);
   std::cout << fmt::format(
       "{}: max {:.1f} N, {} peaks, mean peak {:.1f} N, median interval {:.3g} s, PSD maximum "

@@ -10,7 +10,8 @@ namespace icedem::cli {
 using Action = std::function<int()>;
 
 void add_bench_command(CLI::App& app, Action& run);
-void add_run_command(CLI::App& app, Action& run);  // run and check
+void add_run_command(CLI::App& app, Action& run);  // run, check and analyze
+void add_report_command(CLI::App& app, Action& run);
 
 // Exit code for bad input (malformed file, unknown key, invalid value).
 inline constexpr int exit_bad_input = 2;

@@ -50,7 +50,8 @@ TEST(Bond, PulledApartBreaksAtSigmaTimesArea) {
   EXPECT_NEAR(last_fn, kSigma * a, 0.005 * kSigma * a);  // tolerance 0.5 %
   EXPECT_NEAR(sim->breaks[0].sigma, kSigma, 0.005 * kSigma);
   EXPECT_EQ(sim->breaks[0].mode, BreakMode::tension);
-  EXPECT_NEAR(sim->breaks[0].location.x, kR, 1e-4);  // mid-gap
+  EXPECT_NEAR(sim->breaks[0].location.x, kR, 1e-4);        // mid-gap
+  EXPECT_LT(sim->breaks[0].sigma_bending, 1e-6 * kSigma);  // no moment: all axial
   // elastic: Fn = Kn x elongation before failure (tolerance 0.5 %)
   EXPECT_NEAR(last_fn / kKn, sim->particles.x[1].x - kD, 0.005 * last_fn / kKn);
   EXPECT_EQ(sim->bonds.state[0], BondState::broken);
@@ -72,6 +73,8 @@ TEST(Bond, PureBendingBreaksAtSigmaITimesOverR) {
   EXPECT_NEAR(last_m, kSigma * inertia / kR, 0.005 * kSigma * inertia / kR);  // 0.5 %
   EXPECT_EQ(sim->breaks[0].mode, BreakMode::tension);
   EXPECT_NEAR(std::fabs(sim->bonds.fn[0]), 0.0, 1e-12);
+  // no axial force: the whole peak stress is bending stress
+  EXPECT_NEAR(sim->breaks[0].sigma_bending, sim->breaks[0].sigma, 1e-9 * kSigma);
 }
 
 TEST(Bond, PureTwistBreaksInShearAtTauJOverR) {

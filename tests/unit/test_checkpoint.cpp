@@ -195,6 +195,7 @@ class Checkpoint : public ::testing::Test {
       expect_same_vec(x.location, y.location, fmt::format("break {}", k));
       EXPECT_EQ(x.sigma, y.sigma) << k;
       EXPECT_EQ(x.tau, y.tau) << k;
+      EXPECT_EQ(x.sigma_bending, y.sigma_bending) << k;
     }
     // the load history, step by step
     ASSERT_EQ(ta.force.size(), tb.force.size());

@@ -135,6 +135,67 @@ LoadRecord read_load_record(const std::string& forces_csv, const std::string& st
   return r;
 }
 
+FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& s,
+                                 const std::string& structure) {
+  std::ifstream in(breaks_csv);
+  if (!in) throw InputError(breaks_csv, 0, "", "cannot open the break record");
+  std::string header;
+  std::getline(in, header);
+  const auto names = split(header);
+  const auto column = [&](std::string_view name) -> std::ptrdiff_t {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : it - names.begin();
+  };
+  const std::ptrdiff_t c_time = column("time_s"), c_mode = column("mode"), c_x = column("x_m"),
+                       c_y = column("y_m"), c_sigma = column("sigma_Pa"),
+                       c_bending = column("bending_sigma_Pa");
+  if (c_time != 0 || c_mode < 0 || c_x < 0 || c_y < 0 || c_sigma < 0) {
+    throw InputError(breaks_csv, 1, "", "not a breaks.csv of icedem");
+  }
+  // the axis of the structure analysed, as it moves
+  const StructureScenario* axis = nullptr;
+  for (const StructureScenario& st : s.structures) {
+    const bool revolved = st.kind == StructureKind::cone || st.kind == StructureKind::cylinder;
+    if (revolved && (structure.empty() || st.name == structure)) {
+      axis = &st;
+      break;
+    }
+  }
+  FailureSummary out;
+  if (c_bending >= 0) out.bending_dominated = 0;
+  std::vector<double> distance;
+  std::string line;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const auto cells = split(line);
+    if (cells.size() != names.size()) {
+      throw InputError(
+          breaks_csv, n, "",
+          fmt::format("{} values where the header names {}", cells.size(), names.size()));
+    }
+    const auto cell = [&](std::ptrdiff_t c) { return cells[static_cast<std::size_t>(c)]; };
+    ++out.breaks;
+    if (cell(c_mode) == "shear") {
+      ++out.in_shear;
+    } else {
+      ++out.in_tension;
+      if (c_bending >= 0) {
+        const double sigma = to_double(cell(c_sigma), breaks_csv, n);
+        const double bending = to_double(cell(c_bending), breaks_csv, n);
+        if (bending > sigma - bending) ++out.bending_dominated;
+      }
+    }
+    if (axis != nullptr) {
+      const double t = to_double(cell(c_time), breaks_csv, n);
+      const Vec3 centre = axis->position + (axis->velocity * t) * axis->direction;
+      distance.push_back(std::hypot(to_double(cell(c_x), breaks_csv, n) - centre.x,
+                                    to_double(cell(c_y), breaks_csv, n) - centre.y));
+    }
+  }
+  if (!distance.empty()) out.median_distance_from_axis = median(distance);
+  return out;
+}
+
 LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   LoadAnalysis a;
   a.structure = record.structure;
@@ -168,6 +229,9 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.max_filtered_force = *std::max_element(filtered.begin(), filtered.end());
   a.floor = o.floor_fraction * a.max_filtered_force;
   a.peaks = select_peaks(t, filtered, a.floor, o.rayleigh_fraction);
+  a.time = t;
+  a.load = f;
+  a.filtered = std::move(filtered);
   a.stats = peak_statistics(a.peaks);
   WelchOptions w;
   w.segment_duration = o.psd_segment;
@@ -232,6 +296,13 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
     }
   }
   {
+    auto p = fmt::output_file((out / "load.csv").string());
+    p.print("time_s,ice_load_N,filtered_N\n");
+    for (std::size_t k = 0; k < a.time.size(); ++k) {
+      p.print("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
+    }
+  }
+  {
     auto p = fmt::output_file((out / "psd.csv").string());
     p.print("frequency_Hz,psd_N2_per_Hz\n");
     for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
@@ -272,6 +343,26 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
     j["iso19906_note"] = a.iso_note;
   }
   if (!a.reference.is_null()) j["reference"] = a.reference;
+  if (a.failure) {
+    const FailureSummary& f = *a.failure;
+    nlohmann::json b;
+    b["broken_bonds"] = f.breaks;
+    b["in_tension"] = f.in_tension;
+    b["in_shear"] = f.in_shear;
+    if (f.bending_dominated >= 0) {
+      b["bending_dominated"] = f.bending_dominated;
+      b["bending_failure_fraction"] =
+          f.breaks > 0 ? static_cast<double>(f.bending_dominated) / static_cast<double>(f.breaks)
+                       : 0.0;
+      b["definition"] =
+          "bending-dominated: a tension break whose bending stress |Ms| Rb / I exceeds the "
+          "axial stress Fn / A";
+    }
+    if (std::isfinite(f.median_distance_from_axis)) {
+      b["median_distance_from_axis_m"] = f.median_distance_from_axis;
+    }
+    j["failure"] = b;
+  }
   write_text_atomic(out / "analysis.json", j.dump(2) + "\n");
 
   // the headline figures join the run's summary
@@ -287,6 +378,9 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
                           "median_peak_interval_s", "dominant_frequency_Hz", "iso19906_ralston_N",
                           "iso19906_croasdale_N"}) {
     summary[key] = j[key];
+  }
+  if (j.contains("failure") && j["failure"].contains("bending_failure_fraction")) {
+    summary["bending_failure_fraction"] = j["failure"]["bending_failure_fraction"];
   }
   summary["analysis"] = "analysis.json";
   write_text_atomic(out / "summary.json", summary.dump(2) + "\n");

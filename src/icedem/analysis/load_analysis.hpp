@@ -4,6 +4,7 @@
 // the scenario's cone and, when given, a measured record's figures.
 #pragma once
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -25,6 +26,21 @@ struct LoadRecord {
 // empty). Throws InputError naming the file (and line) for a missing file, column or bad row.
 LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure);
 
+// How the bonds failed, from a run's breaks.csv.
+struct FailureSummary {
+  std::size_t breaks = 0, in_tension = 0, in_shear = 0;
+  // tension breaks whose peak stress is mostly bending stress (the bending part of sigma
+  // exceeds the axial part); -1 when the record predates the bending column
+  long long bending_dominated = -1;
+  // median horizontal distance of the breaks from the analysed structure's axis at the time of
+  // each break [m]; NaN when there are none or the structure has no axis
+  double median_distance_from_axis = NAN;
+};
+
+// Reads breaks.csv. Throws InputError naming the file and line for a malformed file.
+FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& scenario,
+                                 const std::string& structure);
+
 struct LoadAnalysis {
   std::string structure;            // whose load
   AnalysisScenario options;         // every choice made
@@ -33,7 +49,8 @@ struct LoadAnalysis {
   double max_force = 0.0;           // of the analysed record, unfiltered [N]
   double max_filtered_force = 0.0;  // of the low-passed record the peaks come from [N]
   double floor = 0.0;               // absolute peak floor: floor_fraction x max_filtered_force [N]
-  std::vector<Peak> peaks;          // on the (filtered) record
+  std::vector<double> time, load, filtered;  // the analysed record and its low-passed version
+  std::vector<Peak> peaks;                   // on the (filtered) record
   PeakStatistics stats;
   Spectrum spectrum;
   double dominant_frequency = 0.0;             // [Hz]
@@ -41,13 +58,15 @@ struct LoadAnalysis {
   std::string iso_note;                        // why the ISO loads are missing, when they are
   FrequencyBand iec_band{0.0, 0.0};
   nlohmann::json reference;  // the measured figures and the ratios to them; null when none
+  std::optional<FailureSummary> failure;  // when the run folder holds a breaks.csv
 };
 
 // Analyses the record with the scenario's [analysis] choices. Throws InputError for a record
 // too short to analyse.
 LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& scenario);
 
-// Writes peaks.csv, psd.csv and analysis.json into dir and adds the headline figures to
+// Writes peaks.csv, psd.csv, load.csv (the analysed record and its low-passed version) and
+// analysis.json into dir and adds the headline figures to
 // dir/summary.json (created when missing).
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s);
 

@@ -70,9 +70,10 @@ struct BondBreak {
   std::uint32_t bond = 0;                        // bond index
   std::uint32_t particle_i = 0, particle_j = 0;  // stable particle ids
   BreakMode mode = BreakMode::tension;
-  Vec3 location;       // bond centre at failure [m]
-  double sigma = 0.0;  // peak tensile stress at failure [Pa]
-  double tau = 0.0;    // peak shear stress at failure [Pa]
+  Vec3 location;               // bond centre at failure [m]
+  double sigma = 0.0;          // peak tensile stress at failure [Pa]
+  double tau = 0.0;            // peak shear stress at failure [Pa]
+  double sigma_bending = 0.0;  // the part of sigma from the bending moment [Pa]
 };
 
 }  // namespace icedem

@@ -211,7 +211,7 @@ void Simulation::compute_bond_loads(double dt) {
       if (bs.pair[b] != NeighborList::no_pair) nl.bonded[bs.pair[b]] = 0;  // now a plain contact
       thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
           {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, ps.x[i] + k.ci,
-           st.sigma, st.tau});
+           st.sigma, st.tau, st.sigma_bending});
       any_break = true;
       continue;
     }

@@ -205,6 +205,7 @@ class Writer {
       scalar(b.location);
       scalar(b.sigma);
       scalar(b.tau);
+      scalar(b.sigma_bending);
     }
   }
   void string(std::string_view s) {
@@ -306,7 +307,7 @@ class Checker : public Reader {
   }
   void breaks(const std::vector<BondBreak>&, std::uint64_t n) {
     // as Writer::breaks writes them
-    constexpr std::size_t bytes = 8 + 8 + 3 * 4 + 1 + sizeof(Vec3) + 8 + 8;
+    constexpr std::size_t bytes = 8 + 8 + 3 * 4 + 1 + sizeof(Vec3) + 8 + 8 + 8;
     skip_bytes(n, bytes, "the break record");
   }
 
@@ -366,6 +367,7 @@ class Loader : public Reader {
       b.location = get<Vec3>("the break record");
       b.sigma = get<double>("the break record");
       b.tau = get<double>("the break record");
+      b.sigma_bending = get<double>("the break record");
     }
   }
 };

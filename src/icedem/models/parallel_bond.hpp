@@ -25,8 +25,9 @@ struct BondLoads {
 
 // Peak stresses on the rim of the bond disc.
 struct BondStress {
-  double sigma;  // peak tensile stress [Pa]
-  double tau;    // peak shear stress [Pa]
+  double sigma;          // peak tensile stress [Pa]
+  double tau;            // peak shear stress [Pa]
+  double sigma_bending;  // the bending part of sigma, |Ms| Rb / I [Pa]
 };
 
 struct ParallelBondLaw {
@@ -84,8 +85,9 @@ struct ParallelBondLaw {
   [[nodiscard]] static BondStress stress(const BondElasticState& s, double rb) {
     const double inv_r = 1.0 / rb;
     const double inv_a = inv_r * inv_r * std::numbers::inv_pi;
-    return {s.fn * inv_a + 4.0 * inv_a * inv_r * norm(s.ms),
-            norm(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn)};
+    const double bending = 4.0 * inv_a * inv_r * norm(s.ms);
+    return {s.fn * inv_a + bending, norm(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn),
+            bending};
   }
 
   // Failure criterion; returns true and the mode when either strength is reached. The cheap
