@@ -435,6 +435,9 @@ def write_page(out_dir, run_dir, parts):
              ("bonds broken", f"{s['broken_bonds']:,} ({fail_.get('in_tension', '?')} in tension,"
                               f" {fail_.get('in_shear', '?')} in shear)"),
              ("time step", f"{s['time_step_s']:.4g} s, {s['steps']:,} steps"),
+             ("largest ice load at any step",
+              f"{s.get('max_ice_load_every_step_N', math.nan):.1f} N (the record, sampled every "
+              f"{1000 / a['sample_rate_Hz']:.3g} ms: {a['max_force_N']:.1f} N)"),
              ("wall time", f"{s['wall_time_s']:.0f} s on {s.get('threads', '?')} thread(s), "
                            f"{s['particle_steps_per_s']:.3g} particle-steps/s"),
              ("ice", f"{sc['ice']['length']:g} m x {sc['ice']['width']:g} m, "
