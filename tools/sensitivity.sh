@@ -11,10 +11,11 @@
 # default 8), THREADS (default 0: all cores). Each case takes about as long as the main job
 # (dt_half twice as long): about an hour for all five on a 2-core machine.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:-sensitivity-out}
+# OUT_DIR and ICEDEM are taken relative to the caller's folder
+out=$(realpath -m "${1:-sensitivity-out}")
 shift || true
-icedem=${ICEDEM:-build/release/icedem}
+icedem=$(realpath -m "${ICEDEM:-$(dirname "$0")/../build/release/icedem}")
+cd "$(dirname "$0")/.."
 # shellcheck source=tools/hsva-short.sh
 source tools/hsva-short.sh
 duration=${DURATION:-$hsva_short_duration}
@@ -22,6 +23,7 @@ threads=${THREADS:-0}
 cases=("$@")
 [ ${#cases[@]} -gt 0 ] || cases=(base angle45 angle52 hexagonal dt_half)
 mkdir -p "$out"
+failed=0
 for c in "${cases[@]}"; do
   case "$c" in
     base) extra=() ;;
@@ -33,13 +35,16 @@ for c in "${cases[@]}"; do
        exit 2 ;;
   esac
   dir="$out/$c"
-  if [ -f "$dir/analysis.json" ] && grep -q '"status": "completed"' "$dir/summary.json"; then
+  # a finished run of the same duration is kept
+  if [ -f "$dir/analysis.json" ] && grep -q '"status": "completed"' "$dir/summary.json" &&
+     grep -Eq "^duration = ${duration}(\.0)?\$" "$dir/scenario.resolved.toml"; then
     echo "$c: done before, kept ($dir)"
     continue
   fi
   echo "$c: running into $dir"
   "$icedem" run scenarios/hsva-1010.toml "${hsva_short[@]}" --duration "$duration" \
-    --threads "$threads" "${extra[@]}" --out "$dir" --force --quiet
+    --threads "$threads" "${extra[@]}" --out "$dir" --force --quiet ||
+    { echo "$c: failed (exit $?); the table leaves it out" >&2; failed=1; }
 done
 python3 - "$out" <<'EOF'
 import csv, json, os, sys
@@ -86,3 +91,4 @@ with open(os.path.join(out, "sensitivity.md"), "w") as f:
     f.write("\n".join(lines) + "\n")
 print("\n".join(lines))
 EOF
+exit "$failed"

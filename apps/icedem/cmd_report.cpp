@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -40,13 +41,44 @@ std::string choose_python(const ReportOpts& o) {
   return "python3";
 }
 
-// Runs `python - args...` with the script on its standard input; returns its exit status.
+volatile std::sig_atomic_t child_pid = 0;
+extern "C" void forward_signal(int sig) {
+  if (child_pid > 0) ::kill(static_cast<pid_t>(child_pid), sig);
+}
+
+// Runs `python - args...` with the script on its standard input; returns its exit status, or
+// 128 + the signal that ended it. SIGINT and SIGTERM reach the interpreter, which ends; the
+// caller then cleans up.
 int run_script(const std::string& python, const std::vector<std::string>& args) {
   int fd[2];
   if (::pipe(fd) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
+  struct sigaction forward {
+  }, old_int{}, old_term{}, ignore{}, old_pipe{};
+  forward.sa_handler = forward_signal;
+  ::sigemptyset(&forward.sa_mask);
+  ignore.sa_handler = SIG_IGN;
+  ::sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGINT, &forward, &old_int);
+  ::sigaction(SIGTERM, &forward, &old_term);
+  ::sigaction(SIGPIPE, &ignore, &old_pipe);  // an interpreter that exits early: EPIPE, not death
+  const auto restore = [&] {
+    ::sigaction(SIGINT, &old_int, nullptr);
+    ::sigaction(SIGTERM, &old_term, nullptr);
+    ::sigaction(SIGPIPE, &old_pipe, nullptr);
+    child_pid = 0;
+  };
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fd[0]);
+    ::close(fd[1]);
+    restore();
+    throw std::runtime_error(fmt::format("fork: {}", std::strerror(err)));
+  }
   if (pid == 0) {
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGPIPE, SIG_DFL);
     ::dup2(fd[0], STDIN_FILENO);
     ::close(fd[0]);
     ::close(fd[1]);
@@ -56,12 +88,14 @@ int run_script(const std::string& python, const std::vector<std::string>& args) 
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     ::execvp(python.c_str(), argv.data());
-    std::cerr << fmt::format(
-        "icedem: error: cannot start {}: {} (choose the interpreter with "
-        "--python or ICEDEM_PYTHON)\n",
+    const std::string msg = fmt::format(
+        "icedem: error: cannot start {}: {} (choose the interpreter with --python or "
+        "ICEDEM_PYTHON)\n",
         python, std::strerror(errno));
+    (void)!::write(STDERR_FILENO, msg.data(), msg.size());
     ::_exit(127);
   }
+  child_pid = pid;
   ::close(fd[0]);
   std::string_view rest = report_script;
   while (!rest.empty()) {
@@ -73,10 +107,43 @@ int run_script(const std::string& python, const std::vector<std::string>& args) 
   ::close(fd[1]);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
+    if (errno != EINTR) {
+      const int err = errno;
+      restore();
+      throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(err)));
+    }
   }
+  restore();
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
+
+// What a report folder holds: index.html and the PNG plots. --force replaces nothing else.
+bool is_report_folder(const fs::path& dir) {
+  if (!fs::is_directory(dir) || !fs::exists(dir / "index.html")) return false;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const fs::path name = e.path().filename();
+    if (!e.is_regular_file()) return false;
+    if (name != "index.html" && name.extension() != ".png") return false;
+  }
+  return true;
+}
+
+// Removes a folder when it goes out of scope, unless released.
+class RemoveOnExit {
+ public:
+  explicit RemoveOnExit(fs::path p) : path_(std::move(p)) {}
+  ~RemoveOnExit() {
+    if (path_.empty()) return;
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  RemoveOnExit(const RemoveOnExit&) = delete;
+  RemoveOnExit& operator=(const RemoveOnExit&) = delete;
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
 
 int make_report(const ReportOpts& o) {
   const fs::path dir = o.dir;
@@ -91,36 +158,55 @@ int make_report(const ReportOpts& o) {
                                  "run `icedem analyze {}` first",
                                  o.dir, o.dir));
   }
-  const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
+  // "rep/" and "rep" are the same folder; "." and ".." name none to write into
+  fs::path out = (o.out.empty() ? dir / "report" : fs::path(o.out)).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  if (out.empty() || out.filename() == "." || out.filename() == "..") {
+    throw InputError("", 0, "--out", fmt::format("'{}' does not name a new folder", o.out));
+  }
   if (fs::exists(out)) {
     if (!o.force) {
       throw InputError("", 0, "--out",
                        fmt::format("'{}' exists; --force replaces it", out.string()));
     }
-    if (!fs::is_directory(out) || !fs::exists(out / "index.html")) {
-      throw InputError(
-          "", 0, "--out",
-          fmt::format("'{}' is not a report folder (no index.html): not replaced", out.string()));
+    if (!is_report_folder(out)) {
+      throw InputError("", 0, "--out",
+                       fmt::format("'{}' is not a report folder (it holds more than index.html "
+                                   "and PNG plots): not replaced",
+                                   out.string()));
     }
   }
   // the script writes into a fresh folder beside the target, which replaces the target only
-  // when the report is complete
+  // when the report is complete; the old report is moved aside until then
   std::string tmpl = out.string() + ".XXXXXX";
   if (::mkdtemp(tmpl.data()) == nullptr) {
     throw std::runtime_error(
         fmt::format("cannot create a folder beside '{}': {}", out.string(), std::strerror(errno)));
   }
   const fs::path tmp = tmpl;
+  RemoveOnExit cleanup(tmp);
   const int rc = run_script(choose_python(o), {dir.string(), tmp.string()});
-  if (rc != 0) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    return rc == exit_bad_input ? exit_bad_input : 1;
+  if (rc != 0) return rc == exit_bad_input || rc > 128 ? rc : 1;
+  if (!fs::exists(tmp / "index.html")) {
+    throw std::runtime_error("the report script ended without writing index.html");
   }
-  if (fs::exists(out)) fs::remove_all(out);
-  fs::rename(tmp, out);
-  fs::permissions(out, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+  fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec);
+  if (fs::exists(out)) {
+    const fs::path old = tmp.string() + ".old";
+    fs::rename(out, old);
+    RemoveOnExit drop_old(old);
+    try {
+      fs::rename(tmp, out);
+    } catch (...) {
+      fs::rename(old, out);  // put the old report back
+      drop_old.release();
+      throw;
+    }
+  } else {
+    fs::rename(tmp, out);
+  }
+  cleanup.release();
   std::cout << fmt::format("report: {}\n", (out / "index.html").string());
   return 0;
 }

@@ -83,8 +83,9 @@ def read_csv(path, required=True):
                 columns[n].append(float(v) if v != "" else math.nan)
             except ValueError:
                 columns[n].append(v)  # a text column (e.g. the break mode)
-    return {n: (np.array(v) if v and not isinstance(v[0], str) else np.array(v, dtype=object))
-            for n, v in columns.items()}
+    # numbers as float arrays (also when there are no rows), text columns as object arrays
+    return {n: (np.array(v, dtype=object) if v and isinstance(v[0], str) else
+                np.array(v, dtype=float)) for n, v in columns.items()}
 
 
 VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "Int32": "<i4", "UInt32": "<u4",
@@ -300,8 +301,9 @@ def plot_top_views(out_dir, run_dir, scenario, analysis, count=6):
                for k in range(5)]
     fig.legend(handles, ["intact", "1 broken bond", "2", "3", "4 or more"], loc="lower center",
                ncol=5, fontsize=8, frameon=False)
+    circles = "; circles: the structure at the waterline and its top" if axis else ""
     fig.suptitle("Top views coloured by each particle's broken bonds (x along the drive, y "
-                 "across; circles: cone at the waterline and its top) [m]", fontsize=10)
+                 f"across{circles}) [m]", fontsize=10)
     fig.tight_layout(rect=(0, 0.05, 1, 0.96))
     return save(fig, out_dir, "top_views.png"), times
 
@@ -324,7 +326,8 @@ def plot_breaks(out_dir, breaks, scenario, analysis):
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(f"Where the {len(t)} bonds broke (cone drawn at five instants)")
+    drawn = " (the structure drawn at five instants)" if axis else ""
+    ax.set_title(f"Where the {len(t)} bonds broke{drawn}")
     return save(fig, out_dir, "breaks.png")
 
 
@@ -391,7 +394,7 @@ def checks(analysis, summary, reference):
     f = analysis["dominant_frequency_Hz"]
     out.append(("PSD maximum between 0.5 and 2 Hz", f"{f:.2f} Hz", 0.5 <= f <= 2.0))
     fail_ = analysis.get("failure", {})
-    if "bending_failure_fraction" in fail_:
+    if fail_.get("bending_failure_fraction") is not None:
         b = fail_["bending_failure_fraction"]
         out.append(("failure mainly by bending", f"{100 * b:.0f} % of the breaks bending-dominated",
                     b > 0.5))
@@ -408,6 +411,14 @@ def mass_note(scenario, summary):
             f"solid ice of the same thickness ({100 * model / solid:.0f} %): spheres fill only "
             "part of the sheet's volume, so the weight of the broken ice that rides up the cone, "
             "and the buoyancy it takes to push it under, are smaller than in the tank.")
+
+
+def every_step_max(summary, structure):
+    """The largest ice load on the analysed structure over every step of the run."""
+    for st in summary.get("structures", []):
+        if st.get("name") == structure:
+            return st.get("max_ice_load_N", math.nan)
+    return math.nan
 
 
 def image(out_dir, name, alt):
@@ -436,7 +447,7 @@ def write_page(out_dir, run_dir, parts):
                               f" {fail_.get('in_shear', '?')} in shear)"),
              ("time step", f"{s['time_step_s']:.4g} s, {s['steps']:,} steps"),
              ("largest ice load at any step",
-              f"{s.get('max_ice_load_every_step_N', math.nan):.1f} N (the record, sampled every "
+              f"{every_step_max(s, a['structure']):.1f} N (the record, sampled every "
               f"{1000 / a['sample_rate_Hz']:.3g} ms: {a['max_force_N']:.1f} N)"),
              ("wall time", f"{s['wall_time_s']:.0f} s on {s.get('threads', '?')} thread(s), "
                            f"{s['particle_steps_per_s']:.3g} particle-steps/s"),
@@ -446,7 +457,7 @@ def write_page(out_dir, run_dir, parts):
                      f"packing, {s.get('layers', '?')} layer(s)"),
              ("bond strength", f"{sc['bond']['tensile_strength'] / 1000:g} kPa tensile, "
                                f"{sc['bond']['shear_strength'] / 1000:g} kPa shear")]
-    if "bending_failure_fraction" in fail_:
+    if fail_.get("bending_failure_fraction") is not None:
         facts.append(("failure mode", f"{100 * fail_['bending_failure_fraction']:.0f} % of the "
                                       "breaks bending-dominated (" + fail_["definition"] + ")"))
     if "median_distance_from_axis_m" in fail_:

@@ -54,8 +54,28 @@ out=$("$icedem" report "$run" --python "$python" 2>&1); rc=$?
 mkdir -p "$work/mine" && echo keep > "$work/mine/notes.txt"
 out=$("$icedem" report "$run" --out "$work/mine" --force --python "$python" 2>&1); rc=$?
 [ "$rc" -eq 2 ] && grep -q keep "$work/mine/notes.txt" || fail "--force on a foreign folder: $rc $out"
+# a folder holding a report and something else is not a report folder
+mkdir -p "$work/mixed" && cp "$run/report/index.html" "$work/mixed/" && echo keep > "$work/mixed/a.txt"
+out=$("$icedem" report "$run" --out "$work/mixed" --force --python "$python" 2>&1); rc=$?
+[ "$rc" -eq 2 ] && grep -q keep "$work/mixed/a.txt" || fail "--force on a mixed folder: $rc $out"
+# a trailing slash names the same folder; replacing it twice keeps a complete report
+for k in 1 2; do
+  "$icedem" report "$run" --out "$work/slash/" --force --python "$python" >/dev/null ||
+    fail "--out with a trailing slash ($k)"
+  [ -s "$work/slash/index.html" ] || fail "no report after --out with a trailing slash ($k)"
+done
+# a run without peaks still gets its report
+mkdir -p "$work/nopeaks" && cp -r "$run"/* "$work/nopeaks/" && rm -rf "$work/nopeaks/report"
+head -1 "$run/peaks.csv" > "$work/nopeaks/peaks.csv"
+"$icedem" report "$work/nopeaks" --python "$python" >/dev/null || fail "report without peaks"
 # an interpreter that cannot be started: named, exit 1, nothing left behind
 out=$("$icedem" report "$run" --out "$work/other" --python "$work/no-such-python" 2>&1); rc=$?
 [ "$rc" -eq 1 ] && printf '%s' "$out" | grep -q "no-such-python" || fail "bad --python: $rc $out"
 [ -z "$(ls -d "$work"/other* 2>/dev/null)" ] || fail "a failed report left files behind"
+# an interpreter that ends without reading the script: no SIGPIPE death, nothing left behind
+out=$("$icedem" report "$run" --out "$work/other" --python /bin/true 2>&1); rc=$?
+[ "$rc" -eq 0 ] && fail "an interpreter that did nothing made a report"
+[ "$rc" -lt 128 ] || fail "killed by a signal ($rc): $out"
+[ -z "$(ls -d "$work"/other* "$work"/slash.* "$run"/report.* 2>/dev/null)" ] ||
+  fail "temporary folders left behind"
 echo PASS

@@ -67,6 +67,15 @@ TEST(FailureSummary, AnOlderRecordWithoutTheBendingColumnSaysSo) {
   EXPECT_NEAR(s.median_distance_from_axis, 0.25, 1e-12);
 }
 
+TEST(FailureSummary, AnEmptyRecordHasNoBreaks) {
+  testing::TempDir tmp;
+  const std::string f = tmp.file("breaks.csv");
+  write(f, "");  // a run stopped before the record's header was flushed
+  const FailureSummary s = summarize_failure(f, moving_cone(), "");
+  EXPECT_EQ(s.breaks, 0u);
+  EXPECT_TRUE(std::isnan(s.median_distance_from_axis));
+}
+
 TEST(FailureSummary, AMalformedRowIsNamedByFileAndLine) {
   testing::TempDir tmp;
   const std::string f = tmp.file("breaks.csv");

@@ -140,7 +140,8 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
   std::ifstream in(breaks_csv);
   if (!in) throw InputError(breaks_csv, 0, "", "cannot open the break record");
   std::string header;
-  std::getline(in, header);
+  FailureSummary out;
+  if (!std::getline(in, header)) return out;  // an empty file: no bond has broken
   const auto names = split(header);
   const auto column = [&](std::string_view name) -> std::ptrdiff_t {
     const auto it = std::find(names.begin(), names.end(), name);
@@ -161,7 +162,6 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
       break;
     }
   }
-  FailureSummary out;
   if (c_bending >= 0) out.bending_dominated = 0;
   std::vector<double> distance;
   std::string line;
@@ -351,9 +351,11 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
     b["in_shear"] = f.in_shear;
     if (f.bending_dominated >= 0) {
       b["bending_dominated"] = f.bending_dominated;
+      // no breaks: no fraction (null)
       b["bending_failure_fraction"] =
-          f.breaks > 0 ? static_cast<double>(f.bending_dominated) / static_cast<double>(f.breaks)
-                       : 0.0;
+          f.breaks > 0 ? nlohmann::json(static_cast<double>(f.bending_dominated) /
+                                        static_cast<double>(f.breaks))
+                       : nlohmann::json(nullptr);
       b["definition"] =
           "bending-dominated: a tension break whose bending stress |Ms| Rb / I exceeds the "
           "axial stress Fn / A";
