@@ -161,7 +161,7 @@ set_tests_properties(cli.check_hsva_1010 PROPERTIES PASS_REGULAR_EXPRESSION
 
 # Slow validation (label "slow", not in the default suite; ctest --preset slow, after a release
 # build): the shortened HSVA test 1010 case against the tank's figures, and the same case with the
-# time step halved against it. About 10 + 20 minutes on two cores.
+# time step halved against it. About 10 + 20 minutes on two cores (one after the other).
 set(hsva_dir ${CMAKE_CURRENT_BINARY_DIR}/validation-hsva-1010)
 set(check_hsva ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_hsva.py)
 add_test(NAME validation.hsva_1010_run

@@ -263,6 +263,11 @@ def plot_top_views(out_dir, run_dir, scenario, analysis, count=6):
     series = snapshot_series(run_dir)
     if not series:
         return None, []
+    # the snapshot at the end of a run may follow a periodic one by a step: keep the later one
+    if len(series) > 2:
+        spacing = float(np.median(np.diff([t for t, _ in series])))
+        series = [e for e, nxt in zip(series, series[1:] + [None])
+                  if nxt is None or nxt[0] - e[0] > 0.5 * spacing]
     if len(series) > count:
         pick = sorted({round(k * (len(series) - 1) / (count - 1)) for k in range(count)})
         series = [series[k] for k in pick]
