@@ -62,24 +62,28 @@ add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check
 # writes a small known simulation and the values its arrays should hold; io/read_vtp.py checks them
 # (and, with --check-series, the structure of any snapshot series).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-# Debian's python3-vtk9 installs into the system interpreter: a python3 that comes first in PATH
-# (pyenv, a virtual environment) may not see it, then /usr/bin/python3 is taken.
-if(NOT ICEDEM_VTK_PYTHON)
-  foreach(candidate IN ITEMS "${Python3_EXECUTABLE}" /usr/bin/python3)
-    execute_process(COMMAND "${candidate}" -c "import vtkmodules.vtkIOXML"
-                    RESULT_VARIABLE vtk_import OUTPUT_QUIET ERROR_QUIET)
-    if(vtk_import EQUAL 0)
-      set(ICEDEM_VTK_PYTHON "${candidate}" CACHE FILEPATH
-          "Python interpreter with VTK's module (python3-vtk9), for the snapshot read-back tests")
-      break()
-    endif()
-  endforeach()
-endif()
-if(NOT ICEDEM_VTK_PYTHON)
-  message(WARNING "No Python interpreter here imports VTK (Debian's python3-vtk9): the snapshot "
-                  "read-back tests will fail until it is installed (tools/setup.sh)")
-  set(ICEDEM_VTK_PYTHON "${Python3_EXECUTABLE}")  # the tests then fail and say why
-endif()
+# Debian's Python packages (python3-vtk9, python3-matplotlib, ...) install into the system
+# interpreter: a python3 that comes first in PATH (pyenv, a virtual environment) may not see them,
+# then /usr/bin/python3 is taken. find_python_with(VAR CODE DOC) sets the cache variable VAR to the
+# first interpreter that runs CODE; without one, to Python3_EXECUTABLE, and the tests that use it
+# fail and say why.
+function(find_python_with var code doc)
+  if(NOT ${var})
+    foreach(candidate IN ITEMS "${Python3_EXECUTABLE}" /usr/bin/python3)
+      execute_process(COMMAND "${candidate}" -c "${code}" RESULT_VARIABLE failed
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(failed EQUAL 0)
+        set(${var} "${candidate}" CACHE FILEPATH "Python interpreter with ${doc}")
+        return()
+      endif()
+    endforeach()
+    message(WARNING "No Python interpreter here imports ${doc}: the tests that need it will fail "
+                    "until it is installed (tools/setup.sh)")
+    set(${var} "${Python3_EXECUTABLE}" PARENT_SCOPE)
+  endif()
+endfunction()
+find_python_with(ICEDEM_VTK_PYTHON "import vtkmodules.vtkIOXML"
+                 "VTK's module (python3-vtk9), for the snapshot read-back tests")
 set(ICEDEM_READ_VTP ${CMAKE_CURRENT_SOURCE_DIR}/io/read_vtp.py)
 
 add_executable(icedem_vtk_sample io/vtk_sample.cpp)
@@ -132,24 +136,9 @@ add_test(NAME cli.analyze COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.s
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 set_tests_properties(cli.analyze PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
-# `icedem report`: its script needs Python 3.11 with matplotlib and numpy (Debian's
-# python3-matplotlib, python3-numpy: the system interpreter, as for VTK above)
-if(NOT ICEDEM_PLOT_PYTHON)
-  foreach(candidate IN ITEMS "${Python3_EXECUTABLE}" /usr/bin/python3)
-    execute_process(COMMAND "${candidate}" -c "import tomllib, matplotlib, numpy"
-                    RESULT_VARIABLE plot_import OUTPUT_QUIET ERROR_QUIET)
-    if(plot_import EQUAL 0)
-      set(ICEDEM_PLOT_PYTHON "${candidate}" CACHE FILEPATH
-          "Python interpreter with matplotlib and numpy, for the report tests")
-      break()
-    endif()
-  endforeach()
-endif()
-if(NOT ICEDEM_PLOT_PYTHON)
-  message(WARNING "No Python interpreter here imports matplotlib and numpy: the report test "
-                  "will fail until they are installed (tools/setup.sh)")
-  set(ICEDEM_PLOT_PYTHON "${Python3_EXECUTABLE}")
-endif()
+# `icedem report`: its script needs Python 3.11 with matplotlib and numpy
+find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
+                 "matplotlib and numpy (python3-matplotlib, python3-numpy), for the report test")
 add_test(NAME cli.report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})

@@ -41,6 +41,22 @@ double to_double(std::string_view s, const std::string& file, int line) {
   return v;
 }
 
+// Calls row(cells, line) for every non-empty line after the header; a line with another number
+// of values than the header's is an error naming the file and line.
+template <class Row>
+void for_each_row(std::istream& in, const std::string& file, std::size_t columns, Row&& row) {
+  std::string line;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const auto cells = split(line);
+    if (cells.size() != columns) {
+      throw InputError(file, n, "",
+                       fmt::format("{} values where the header names {}", cells.size(), columns));
+    }
+    row(cells, n);
+  }
+}
+
 // The figures of a measured record: [measured] max_force_N and mean_peak_force_N, optional
 // [paper_dem] with the same keys.
 nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysis& a) {
@@ -120,18 +136,10 @@ LoadRecord read_load_record(const std::string& forces_csv, const std::string& st
                      structure.empty() ? "no structure's ice load in this record"
                                        : fmt::format("no ice load of a structure '{}'", structure));
   }
-  std::string line;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != names.size()) {
-      throw InputError(
-          forces_csv, n, "",
-          fmt::format("{} values where the header names {}", cells.size(), names.size()));
-    }
+  for_each_row(in, forces_csv, names.size(), [&](const auto& cells, int n) {
     r.time.push_back(to_double(cells[0], forces_csv, n));
     r.load.push_back(to_double(cells[column], forces_csv, n));
-  }
+  });
   return r;
 }
 
@@ -164,15 +172,7 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
   }
   if (c_bending >= 0) out.bending_dominated = 0;
   std::vector<double> distance;
-  std::string line;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != names.size()) {
-      throw InputError(
-          breaks_csv, n, "",
-          fmt::format("{} values where the header names {}", cells.size(), names.size()));
-    }
+  for_each_row(in, breaks_csv, names.size(), [&](const auto& cells, int n) {
     const auto cell = [&](std::ptrdiff_t c) { return cells[static_cast<std::size_t>(c)]; };
     ++out.breaks;
     if (cell(c_mode) == "shear") {
@@ -191,7 +191,7 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
       distance.push_back(std::hypot(to_double(cell(c_x), breaks_csv, n) - centre.x,
                                     to_double(cell(c_y), breaks_csv, n) - centre.y));
     }
-  }
+  });
   if (!distance.empty()) out.median_distance_from_axis = median(distance);
   return out;
 }
