@@ -59,6 +59,7 @@ add_library(icedem_core STATIC
   src/icedem/build/sheet.cpp
   src/icedem/build/bonding.cpp
   src/icedem/build/bench_sheet.cpp
+  src/icedem/calibration/bending.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 if(ICEDEM_NATIVE)

@@ -9,11 +9,13 @@
 #include "icedem/geometry/mesh.hpp"
 #include "icedem/geometry/plane.hpp"
 #include "icedem/geometry/revolved.hpp"
+#include "icedem/geometry/rod.hpp"
 #include "icedem/models/linear_contact.hpp"
 
 namespace icedem {
 
-using Shape = std::variant<Plane, Revolved, TriangleMesh>;
+// new shapes go at the end: a checkpoint stores the index
+using Shape = std::variant<Plane, Revolved, TriangleMesh, Rod>;
 
 // Contact history of one particle-structure contact slot.
 struct WallSlot {

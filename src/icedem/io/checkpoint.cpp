@@ -114,6 +114,8 @@ std::uint64_t shape_print(const Shape& shape) {
           f(s.normal);
         } else if constexpr (std::is_same_v<S, Revolved>) {
           for (const ProfilePoint& pt : s.profile()) f(pt.r, pt.z);
+        } else if constexpr (std::is_same_v<S, Rod>) {
+          f(s.axis, s.radius);
         } else {
           for (const TriangleMesh::Triangle& t : s.triangles()) f(t.a, t.b, t.c);
         }

@@ -1,0 +1,264 @@
+#include "icedem/calibration/bending.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "icedem/build/bonding.hpp"
+#include "icedem/core/timestep.hpp"
+
+namespace icedem {
+
+namespace {
+constexpr std::size_t kLeft = 0, kRight = 1, kPlaten = 2;  // structure indices
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+LatticeBeamTheory lattice_beam_theory(int layers, int rows, double d, double span,
+                                      const ParallelBondLaw& bond, double contact_kn,
+                                      double radius_multiplier) {
+  if (layers < 1 || rows < 1 || !(d > 0.0) || !(span > d)) {
+    throw std::invalid_argument("beam theory needs layers, rows >= 1 and a span longer than D");
+  }
+  const auto n = static_cast<std::size_t>(layers);
+  const double kt = bond.kn, kc = bond.kn + contact_kn;
+  const double rb = radius_multiplier * 0.5 * d;
+  const double area = std::numbers::pi * rb * rb, inertia = 0.25 * area * rb * rb;
+  const double k_bend = bond.bending_stiffness(rb);
+  std::vector<double> z(n);
+  for (std::size_t k = 0; k < n; ++k) z[k] = static_cast<double>(k) * d;
+  // sagging: layers above the neutral axis are compressed
+  const auto stiff = [&](std::size_t k, double z0) { return z[k] > z0 ? kc : kt; };
+  const auto axial = [&](double z0) {  // net axial force per unit curvature (decreasing in z0)
+    double f = 0.0;
+    for (std::size_t k = 0; k < n; ++k) f += stiff(k, z0) * (z[k] - z0);
+    return f;
+  };
+  double lo = -d, hi = z[n - 1] + d;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (axial(mid) > 0.0 ? lo : hi) = mid;
+  }
+  LatticeBeamTheory t;
+  const double z0 = n == 1 ? 0.0 : 0.5 * (lo + hi);
+  t.neutral_axis = z0;
+  double axial_rigidity = 0.0;  // per row
+  for (std::size_t k = 0; k < n; ++k) axial_rigidity += stiff(k, z0) * (z[k] - z0) * (z[k] - z0);
+  const double ei_row = d * axial_rigidity + static_cast<double>(n) * k_bend * d;
+  t.flexural_rigidity = rows * ei_row;
+  // shear forces per row for V = 1: s[i] in the vertical bond between layers i and i+1, tk in
+  // the horizontal bonds of layer k
+  std::vector<double> s(n > 1 ? n - 1 : 0), tk(n);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    double above = 0.0;
+    for (std::size_t j = i + 1; j < n; ++j) above += stiff(j, z0) * (z[j] - z0);
+    s[i] = d * d * above / ei_row;
+  }
+  double energy = 0.0;  // complementary energy per column and row, times Ks
+  for (std::size_t k = 0; k < n; ++k) {
+    const double below = k > 0 ? s[k - 1] : 0.0, over = k + 1 < n ? s[k] : 0.0;
+    tk[k] = 0.5 * (below + over) + k_bend * d / ei_row;
+    energy += 0.5 * tk[k] * tk[k];
+  }
+  for (double si : s) energy += 0.5 * si * si;
+  t.shear_rigidity = bond.ks > 0.0 ? rows * d * bond.ks / (2.0 * energy) : 0.0;
+  t.slope_bending = 48.0 * t.flexural_rigidity / (span * span * span);
+  const double compliance =
+      1.0 / t.slope_bending + (t.shear_rigidity > 0.0 ? span / (4.0 * t.shear_rigidity)
+                                                      : std::numeric_limits<double>::infinity());
+  t.slope = 1.0 / compliance;
+  // first failure: tension at the bottom beside the loaded column (M = F (S - d) / 4), or shear
+  // (V = F / 2) in the most loaded bond
+  const double curvature_per_force = 0.25 * (span - d) / t.flexural_rigidity;
+  const double sigma_per_force =
+      curvature_per_force * (kt * d * (z0 - z[0]) / area + k_bend * d * rb / inertia);
+  double tau_per_force = 0.0;
+  for (double v : tk) tau_per_force = std::max(tau_per_force, 0.5 * v / area);
+  for (double v : s) tau_per_force = std::max(tau_per_force, 0.5 * v / area);
+  const double f_tension = bond.sigma_c / sigma_per_force;
+  const double f_shear =
+      tau_per_force > 0.0 ? bond.tau_c / tau_per_force : std::numeric_limits<double>::infinity();
+  t.first_break_in_tension = f_tension <= f_shear;
+  t.first_break_force = std::min(f_tension, f_shear);
+  const double b = rows * d, h = layers * d;
+  t.first_break_strength = 1.5 * t.first_break_force * span / (b * h * h);
+  return t;
+}
+
+BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) {
+  SheetSpec beam = spec.beam;
+  const double d = beam.diameter;
+  if (!(d > 0.0) || !(spec.span > 0.0) || !(spec.support_diameter > 0.0) ||
+      !(spec.platen_diameter > 0.0) || !(spec.platen_speed >= 0.0) ||
+      !(spec.quasi_static_periods > 0.0) ||
+      !(spec.stop_fraction > 0.0 && spec.stop_fraction < 1.0)) {
+    throw std::invalid_argument(
+        "bending test needs positive D, span, support and platen diameters and periods, a "
+        "non-negative speed and a stop fraction in (0, 1)");
+  }
+  // an odd number of columns centred on x = 0, one column under the platen
+  // (a length of an even number of diameters, e.g. span + thickness, rounds up whatever the
+  // rounding of length / d)
+  const int half = std::max(1, static_cast<int>(std::lround((beam.length / d - 1.0) / 2.0 + 1e-9)));
+  if (0.5 * spec.span > half * d * (1.0 + 1e-9)) {
+    throw std::invalid_argument("the span is longer than the beam");
+  }
+  beam.length = (2 * half + 1) * d;
+  beam.origin = {-half * d, 0.0, 0.5 * d};
+  ParticleStore& ps = sim_.particles;
+  info_ = make_sheet(beam, ps);
+  const double y_mid = 0.5 * (info_.lo.y + info_.hi.y);
+  for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+    ps.x[p].y -= y_mid;
+    ps.x0[p].y -= y_mid;
+  }
+  bond_touching_pairs(ps, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
+  square_ = beam.packing == Packing::square;
+  const double pitch = square_ ? d : d * std::sqrt(3.0) / 2.0;
+  b_ = info_.rows * pitch;
+  h_ = info_.layers * d;
+  // the mid-span plane is a plane of symmetry: its particles do not move along the beam
+  double span_mass = 0.0;
+  for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+    const double x = ps.x0[p].x;
+    if (std::fabs(x) < 0.5 * d * (1.0 - 1e-9)) {
+      ps.held[p] |= dof::tx;
+      mid_.push_back(p);
+    }
+    if (std::fabs(std::fabs(x) - 0.5 * spec.span) < 0.5 * d * (1.0 + 1e-9)) supports_.push_back(p);
+    if (std::fabs(x) <= 0.5 * spec.span) span_mass += ps.m[p];
+  }
+  const double rs = 0.5 * spec.support_diameter, rp = 0.5 * spec.platen_diameter;
+  const Vec3 along{0.0, 1.0, 0.0};
+  const auto rod = [&](const char* name, Vec3 at, double r) {
+    sim_.add_structure(
+        Structure{name, Rod(along, r), at, Vec3{}, spec.support_contact, {}, {}, 0, {}});
+  };
+  rod("support_left", {-0.5 * spec.span, 0.0, -rs}, rs);
+  rod("support_right", {0.5 * spec.span, 0.0, -rs}, rs);
+  rod("platen", {0.0, 0.0, h_ + rp}, rp);
+
+  // speed: the estimated failure deflection after quasi_static_periods periods of the first mode
+  // (the square lattice's theory stands in for a hexagonal one in this estimate)
+  theory_ = lattice_beam_theory(info_.layers, info_.rows, d, spec.span, spec.sim.bond,
+                                spec.sim.contact.kn, spec.radius_multiplier);
+  period_ = 2.0 * std::numbers::pi * std::sqrt(0.5 * span_mass / theory_.slope);
+  const double failure_deflection = theory_.first_break_force / theory_.slope;
+  speed_ = spec.platen_speed > 0.0 ? spec.platen_speed
+                                   : failure_deflection / (spec.quasi_static_periods * period_);
+  t_fail_ = failure_deflection / speed_ + 0.5 * period_;  // with the ramp
+  max_deflection_ = spec.max_deflection > 0.0 ? spec.max_deflection : h_;
+
+  if (spec.time_step > 0.0) sim_.set_dt(spec.time_step);
+  sim_.prepare();
+  const TimeStepEstimate est = auto_time_step(sim_, spec.time_step_safety);
+  if (spec.time_step <= 0.0) sim_.set_dt(est.dt);
+  interval_ = spec.sample_interval > 0.0 ? spec.sample_interval : t_fail_ / 1000.0;
+  steps_per_sample_ =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_ / sim_.dt())));
+  record();
+}
+
+double BendingTest::mean_z_displacement(const std::vector<std::uint32_t>& set) const {
+  double sum = 0.0;
+  for (std::uint32_t p : set) sum += sim_.particles.x[p].z - sim_.particles.x0[p].z;
+  return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
+}
+
+void BendingTest::record() {
+  const auto& st = sim_.structures;
+  BendingSample s;
+  s.time = sim_.time();
+  s.platen = -(st[kPlaten].position.z - (h_ + 0.5 * spec_.platen_diameter));
+  s.deflection = mean_z_displacement(supports_) - mean_z_displacement(mid_);
+  s.force = st[kPlaten].force.z;
+  s.reactions = -(st[kLeft].force.z + st[kRight].force.z);
+  s.broken = sim_.breaks.size();
+  samples_.push_back(s);
+  if (s.force > samples_[peak_].force) peak_ = samples_.size() - 1;
+  const BendingSample& pk = samples_[peak_];
+  if (pk.force > 0.0 && s.force < spec_.stop_fraction * pk.force && s.broken > 0) {
+    done_ = true;
+    stop_reason_ = "failed";
+  } else if (s.platen >= max_deflection_) {
+    done_ = true;
+    stop_reason_ = "deflection limit";
+  } else if (spec_.max_time > 0.0 && s.time >= spec_.max_time) {
+    done_ = true;
+    stop_reason_ = "time limit";
+  }
+}
+
+void BendingTest::advance() {
+  if (done_) return;
+  Structure& platen = sim_.structures[kPlaten];
+  for (std::uint64_t k = 0; k < steps_per_sample_; ++k) {
+    // the platen accelerates over half a period, then moves at the set speed
+    const double t = sim_.time() + 0.5 * sim_.dt();
+    platen.velocity = {0.0, 0.0, -speed_ * std::min(1.0, t / (0.5 * period_))};
+    sim_.step();
+  }
+  record();
+}
+
+BendingResult BendingTest::result() const {
+  BendingResult r;
+  r.layers = info_.layers;
+  r.rows = info_.rows;
+  r.columns = info_.columns;
+  r.particles = sim_.particles.size();
+  r.bonds = sim_.bonds.size();
+  r.broken = sim_.breaks.size();
+  r.width = b_;
+  r.thickness = h_;
+  r.dt = sim_.dt();
+  r.speed = speed_;
+  r.time = sim_.time();
+  r.steps = sim_.step_count();
+  r.period = period_;
+  const BendingSample& pk = samples_[peak_];
+  r.peak_force = pk.force;
+  r.platen_at_peak = pk.platen;
+  r.deflection_at_peak = pk.deflection;
+  r.time_at_peak = pk.time;
+  r.flexural_strength = 1.5 * pk.force * spec_.span / (b_ * h_ * h_);
+  r.reaction_balance = pk.force > 0.0 ? (pk.reactions - pk.force) / pk.force : nan;
+  // the load in the last sample before the first bond broke
+  r.first_break_force = nan;
+  if (!sim_.breaks.empty()) {
+    for (const BendingSample& s : samples_) {
+      if (s.broken > 0) break;
+      r.first_break_force = s.force;
+    }
+  }
+  // elastic slopes: least squares through the samples between 10 % and 50 % of the peak, before
+  // the first bond broke and before the peak
+  const auto fit = [&](auto x_of) {
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k <= peak_; ++k) {
+      const BendingSample& s = samples_[k];
+      if (s.broken > 0 || s.force < 0.1 * pk.force || s.force > 0.5 * pk.force) continue;
+      const double x = x_of(s);
+      n += 1;
+      sx += x;
+      sy += s.force;
+      sxx += x * x;
+      sxy += x * s.force;
+    }
+    const double den = n * sxx - sx * sx;
+    return n >= 3 && den > 0.0 ? (n * sxy - sx * sy) / den : nan;
+  };
+  r.slope = fit([](const BendingSample& s) { return s.deflection; });
+  r.platen_slope = fit([](const BendingSample& s) { return s.platen; });
+  const double inertia = b_ * h_ * h_ * h_ / 12.0;
+  r.apparent_modulus = r.slope * spec_.span * spec_.span * spec_.span / (48.0 * inertia);
+  r.failed = stop_reason_ == "failed";
+  r.stop_reason = done_ ? stop_reason_ : "running";
+  r.theory_available = square_;
+  r.theory = theory_;
+  return r;
+}
+
+}  // namespace icedem
