@@ -30,11 +30,19 @@ if(ICEDEM_SANITIZE)
   target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# the report script is built into the program (icedem report runs it with Python)
+# the plotting scripts (run with Python) and the sweep's base scenario are built into the program
 file(READ apps/icedem/report.py ICEDEM_REPORT_SCRIPT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/icedem/report.py)
+file(READ apps/icedem/sweep_plot.py ICEDEM_SWEEP_SCRIPT)
+file(READ scenarios/three-point-bending.toml ICEDEM_BENDING_SCENARIO)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/icedem/report.py
+             apps/icedem/sweep_plot.py scenarios/three-point-bending.toml)
 configure_file(apps/icedem/report_script.cpp.in ${CMAKE_BINARY_DIR}/generated/report_script.cpp
                @ONLY)
+# the tool's own calibration fit (icedem calibrate sweep at its defaults) is built in
+file(READ data/calibration/fit.json ICEDEM_BUILTIN_FIT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/calibration/fit.json)
+configure_file(src/icedem/calibration/builtin_fit.cpp.in
+               ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp @ONLY)
 configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/version.hpp @ONLY)
 
 add_library(icedem_core STATIC
@@ -60,6 +68,8 @@ add_library(icedem_core STATIC
   src/icedem/build/bonding.cpp
   src/icedem/build/bench_sheet.cpp
   src/icedem/calibration/bending.cpp
+  src/icedem/calibration/strength_fit.cpp
+  ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 if(ICEDEM_NATIVE)
@@ -76,6 +86,7 @@ add_executable(icedem
   apps/icedem/cmd_bench.cpp
   apps/icedem/cmd_run.cpp
   apps/icedem/cmd_report.cpp
+  apps/icedem/cmd_calibrate.cpp
   ${CMAKE_BINARY_DIR}/generated/report_script.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)

@@ -16,6 +16,8 @@ add_executable(icedem_tests
   unit/test_psd.cpp
   unit/test_iso19906.cpp
   unit/test_failure_summary.cpp
+  unit/test_strength_fit.cpp
+  unit/test_scenario_bending.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -144,6 +146,10 @@ add_test(NAME cli.report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
 set_tests_properties(cli.report PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
+add_test(NAME cli.calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh
+         $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/scenarios/three-point-bending.toml
+         ${ICEDEM_PLOT_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/cli-calibrate)
+set_tests_properties(cli.calibrate PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME cli.check_hsva_1010
          COMMAND icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml)
 set_tests_properties(cli.check_hsva_1010 PROPERTIES PASS_REGULAR_EXPRESSION
@@ -173,3 +179,14 @@ set_tests_properties(validation.hsva_1010_run validation.hsva_1010_dt_half_run
                      PROPERTIES LABELS slow TIMEOUT 5400)
 set_tests_properties(validation.hsva_1010_targets validation.hsva_1010_time_step_halved
                      PROPERTIES PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")
+
+# The default calibration sweep (about 12 minutes on two cores) reproduces the fit built into
+# icedem (data/calibration/fit.json).
+add_test(NAME validation.calibration_sweep
+         COMMAND sh -c "rm -rf \"$2\" && \"$1\" calibrate sweep --out \"$2\" --quiet --python \"$3\" >/dev/null && \"$4\" \"$5\" \"$2\" \"$6\""
+                 sh $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/validation-sweep
+                 ${ICEDEM_PLOT_PYTHON} ${Python3_EXECUTABLE}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_sweep.py
+                 ${PROJECT_SOURCE_DIR}/data/calibration/fit.json)
+set_tests_properties(validation.calibration_sweep PROPERTIES LABELS slow TIMEOUT 5400
+                     PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL")

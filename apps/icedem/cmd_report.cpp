@@ -32,24 +32,27 @@ struct ReportOpts {
   bool force = false;
 };
 
+}  // namespace
+
 // The interpreter: --python, then $ICEDEM_PYTHON, then the system's (Debian installs
 // matplotlib and numpy for /usr/bin/python3), then python3 from PATH.
-std::string choose_python(const ReportOpts& o) {
-  if (!o.python.empty()) return o.python;
+std::string choose_python(const std::string& given) {
+  if (!given.empty()) return given;
   if (const char* env = std::getenv("ICEDEM_PYTHON"); env != nullptr && *env != '\0') return env;
   if (::access("/usr/bin/python3", X_OK) == 0) return "/usr/bin/python3";
   return "python3";
 }
 
+namespace {
 volatile std::sig_atomic_t child_pid = 0;
 extern "C" void forward_signal(int sig) {
   if (child_pid > 0) ::kill(static_cast<pid_t>(child_pid), sig);
 }
 
-// Runs `python - args...` with the script on its standard input; returns its exit status, or
-// 128 + the signal that ended it. SIGINT and SIGTERM reach the interpreter, which ends; the
-// caller then cleans up.
-int run_script(const std::string& python, const std::vector<std::string>& args) {
+}  // namespace
+
+int run_script(const std::string& python, std::string_view script,
+               const std::vector<std::string>& args) {
   int fd[2];
   if (::pipe(fd) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
   struct sigaction forward {
@@ -97,7 +100,7 @@ int run_script(const std::string& python, const std::vector<std::string>& args) 
   }
   child_pid = pid;
   ::close(fd[0]);
-  std::string_view rest = report_script;
+  std::string_view rest = script;
   while (!rest.empty()) {
     const ssize_t n = ::write(fd[1], rest.data(), rest.size());
     if (n < 0 && errno == EINTR) continue;
@@ -116,6 +119,8 @@ int run_script(const std::string& python, const std::vector<std::string>& args) 
   restore();
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
+
+namespace {
 
 // What a report folder holds: index.html and the PNG plots. --force replaces nothing else.
 bool is_report_folder(const fs::path& dir) {
@@ -185,7 +190,7 @@ int make_report(const ReportOpts& o) {
   }
   const fs::path tmp = tmpl;
   RemoveOnExit cleanup(tmp);
-  const int rc = run_script(choose_python(o), {dir.string(), tmp.string()});
+  const int rc = run_script(choose_python(o.python), report_script, {dir.string(), tmp.string()});
   if (rc != 0) return rc == exit_bad_input || rc > 128 ? rc : 1;
   if (!fs::exists(tmp / "index.html")) {
     throw std::runtime_error("the report script ended without writing index.html");

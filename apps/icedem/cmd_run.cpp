@@ -60,7 +60,9 @@ const std::set<std::string> output_names{"scenario.resolved.toml",
                                          "psd.csv",
                                          "load.csv",
                                          "analysis.json",
-                                         "report"};
+                                         "report",
+                                         "bending.csv",
+                                         "bending.json"};
 
 // The run loop's own state, saved in every checkpoint beside the simulation's.
 struct RunState {
@@ -155,20 +157,6 @@ std::string duration_text(double s) {
   return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600.0), std::fmod(s / 60.0, 60.0));
 }
 
-// Refuses to touch a folder that holds anything a run does not write.
-void clear_output_folder(const fs::path& out) {
-  for (const auto& entry : fs::directory_iterator(out)) {
-    const std::string name = entry.path().filename().string();
-    if (output_names.count(name) == 0) {
-      throw InputError("", 0, "--out",
-                       fmt::format("'{}' holds '{}', which icedem did not write: --force replaces "
-                                   "only a previous run's output; choose another folder",
-                                   out.string(), name));
-    }
-  }
-  for (const std::string& name : output_names) fs::remove_all(out / name);
-}
-
 // The sheet is round(h / D) layers of D: say so when that is not the thickness asked for.
 void thickness_note(const Model& m, const Scenario& s) {
   if (std::fabs(m.modelled_thickness - s.ice.thickness) > 0.01 * s.ice.thickness) {
@@ -211,6 +199,46 @@ void run_analysis(const std::string& dir, const Scenario& s, bool quiet) {
     std::cerr << "icedem: note: no load analysis: " << e.what() << "\n";
   }
 }
+
+}  // namespace
+
+void prepare_output_folder(const fs::path& out, bool force, const std::set<std::string>& names,
+                           const std::string& what) {
+  if (!fs::exists(out)) return;
+  if (!force) {
+    throw InputError(
+        "", 0, "--out",
+        fmt::format("output folder '{}' exists; use --force to replace it", out.string()));
+  }
+  if (!fs::is_directory(out)) {
+    throw InputError("", 0, "--out", fmt::format("'{}' is not a folder", out.string()));
+  }
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    if (names.count(name) == 0) {
+      throw InputError("", 0, "--out",
+                       fmt::format("'{}' holds '{}', which icedem did not write: --force replaces "
+                                   "only {}; choose another folder",
+                                   out.string(), name, what));
+    }
+  }
+  for (const std::string& name : names) fs::remove_all(out / name);
+}
+
+const char* const breaks_csv_header =
+    "time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa,bending_sigma_Pa\n";
+
+void write_break_rows(std::FILE* f, const std::vector<BondBreak>& breaks, std::size_t from) {
+  for (std::size_t k = from; k < breaks.size(); ++k) {
+    const BondBreak& b = breaks[k];
+    fmt::print(f, "{:.6f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", b.time,
+               b.step, b.bond, b.particle_i, b.particle_j,
+               b.mode == BreakMode::tension ? "tension" : "shear", b.location.x, b.location.y,
+               b.location.z, b.sigma, b.tau, b.sigma_bending);
+  }
+}
+
+namespace {
 
 class Run {
  public:
@@ -280,10 +308,7 @@ void Run::open_outputs() {
     }
     head.append(",broken_bonds\n");
     std::fputs(head.c_str(), forces_);
-    std::fputs(
-        "time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa,bending_sigma_"
-        "Pa\n",
-        breaks_);
+    std::fputs(breaks_csv_header, breaks_);
   }
 }
 
@@ -300,15 +325,8 @@ void Run::write_forces_row() {
 }
 
 void Run::write_new_breaks() {
-  const auto& br = sim().breaks;
-  for (std::size_t k = st_.breaks_written; k < br.size(); ++k) {
-    const BondBreak& b = br[k];
-    fmt::print(breaks_, "{:.6f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", b.time,
-               b.step, b.bond, b.particle_i, b.particle_j,
-               b.mode == BreakMode::tension ? "tension" : "shear", b.location.x, b.location.y,
-               b.location.z, b.sigma, b.tau, b.sigma_bending);
-  }
-  st_.breaks_written = br.size();
+  write_break_rows(breaks_, sim().breaks, st_.breaks_written);
+  st_.breaks_written = sim().breaks.size();
 }
 
 void Run::write_snapshot() {
@@ -566,26 +584,21 @@ int run_scenario(const RunOpts& o) {
   Scenario s = load_scenario(o.scenario, overrides_of(o));
   const fs::path out =
       o.out.empty() ? fs::path(fs::path(o.scenario).stem().string() + "-out") : fs::path(o.out);
-  Model m = build_model(s);  // before touching the folder: bad geometry changes nothing
-  if (fs::exists(out)) {
-    if (!o.force) {
-      throw InputError(
-          "", 0, "--out",
-          fmt::format("output folder '{}' exists; use --force to replace it", out.string()));
-    }
-    if (!fs::is_directory(out)) {
-      throw InputError("", 0, "--out", fmt::format("'{}' is not a folder", out.string()));
-    }
-    clear_output_folder(out);
-  }
+  const bool bending = s.kind == ScenarioKind::three_point_bending;
+  // before touching the folder: bad geometry changes nothing
+  Model m = bending ? Model{} : build_model(s);
+  if (bending) check_bending_spec(s);
+  prepare_output_folder(out, o.force, output_names, "a previous run's output");
   fs::create_directories(out);
   write_text_atomic(out / "scenario.resolved.toml", resolved_toml(s, icedem::version));
+  if (bending) return run_bending_scenario(s, out.string(), o.quiet);
   Run run(o, std::move(s), std::move(m), out, false);
   return run.execute();
 }
 
 int check_scenario(const RunOpts& o) {
   const Scenario s = load_scenario(o.scenario, overrides_of(o));
+  if (s.kind == ScenarioKind::three_point_bending) return check_bending_scenario(s);
   const Model m = build_model(s);
   const TimeStepEstimate& est = m.time_step;
   std::cout << resolved_toml(s, icedem::version);
@@ -628,6 +641,12 @@ int analyze_run(const AnalyzeOpts& o) {
         {"analysis.reference", toml_string(fs::absolute(o.reference).lexically_normal().string())});
   }
   const Scenario s = load_scenario(resolved.string(), overrides);
+  if (s.kind != ScenarioKind::ice_structure) {
+    throw InputError("", 0, "DIR",
+                     fmt::format("'{}' holds a three-point bending test (its results are in "
+                                 "bending.json); icedem analyze reads ice-load records",
+                                 o.dir));
+  }
   const LoadAnalysis a = analyze_folder(o.dir, s);
   write_load_analysis(o.dir, a, s);
   std::cout << fmt::format(

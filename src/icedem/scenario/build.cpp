@@ -51,14 +51,61 @@ Shape make_shape(const Scenario& s, const StructureScenario& st) {
   throw std::logic_error("unknown structure kind");
 }
 
-}  // namespace
-
-Model build_model(const Scenario& s, int threads) {
+SimulationParams common_params(const Scenario& s, int threads) {
   SimulationParams prm;
   prm.gravity = {0.0, 0.0, -s.run.gravity};
   prm.contact = contact_law(s.contact);
   prm.bond = {s.bond.normal_stiffness, s.bond.shear_stiffness, s.bond.tensile_strength,
               s.bond.shear_strength, s.bond.damping_ratio};
+  prm.threads = threads >= 0 ? threads : s.run.threads;
+  return prm;
+}
+
+SheetSpec sheet_spec(const Scenario& s) {
+  SheetSpec sheet;
+  sheet.length = s.ice.length;
+  sheet.width = s.ice.width;
+  sheet.thickness = s.ice.thickness;
+  sheet.diameter = s.ice.particle_diameter;
+  sheet.density = s.ice.density;
+  sheet.packing = s.ice.packing;
+  sheet.size_dispersion = s.ice.size_dispersion;
+  sheet.position_jitter = s.ice.position_jitter;
+  sheet.seed = s.run.seed;
+  return sheet;
+}
+
+}  // namespace
+
+BendingSpec bending_spec(const Scenario& s, int threads) {
+  if (s.kind != ScenarioKind::three_point_bending) {
+    throw std::logic_error("bending_spec needs a three_point_bending scenario");
+  }
+  BendingSpec b;
+  b.beam = sheet_spec(s);
+  b.span = s.bending.span;
+  b.support_diameter = s.bending.support_diameter;
+  b.platen_diameter = s.bending.platen_diameter;
+  b.platen_speed = s.bending.platen_speed;
+  b.quasi_static_periods = s.bending.quasi_static_periods;
+  b.stop_fraction = s.bending.stop_fraction;
+  b.max_deflection = s.bending.max_deflection;
+  b.max_time = s.run.duration;
+  b.sim = common_params(s, threads);
+  b.support_contact = contact_law(s.wall_contact);
+  b.gap_tolerance = s.bond.gap_tolerance;
+  b.radius_multiplier = s.bond.radius_multiplier;
+  b.time_step = s.run.time_step;
+  b.time_step_safety = s.run.time_step_safety;
+  b.sample_interval = s.output.force_interval;
+  return b;
+}
+
+Model build_model(const Scenario& s, int threads) {
+  if (s.kind != ScenarioKind::ice_structure) {
+    throw std::logic_error("build_model needs an ice_structure scenario");
+  }
+  SimulationParams prm = common_params(s, threads);
   prm.water_enabled = s.water.enabled;
   prm.water.density = s.water.density;
   prm.water.level = s.water.level;
@@ -66,22 +113,12 @@ Model build_model(const Scenario& s, int threads) {
   prm.water.rotational_drag = s.water.rotational_drag;
   prm.water.added_mass = s.water.added_mass;
   prm.water.current = s.water.current;
-  prm.threads = threads >= 0 ? threads : s.run.threads;
 
   Model m;
   m.sim = std::make_unique<Simulation>(prm);
   Simulation& sim = *m.sim;
   const double d = s.ice.particle_diameter;
-  SheetSpec sheet;
-  sheet.length = s.ice.length;
-  sheet.width = s.ice.width;
-  sheet.thickness = s.ice.thickness;
-  sheet.diameter = d;
-  sheet.density = s.ice.density;
-  sheet.packing = s.ice.packing;
-  sheet.size_dispersion = s.ice.size_dispersion;
-  sheet.position_jitter = s.ice.position_jitter;
-  sheet.seed = s.run.seed;
+  SheetSpec sheet = sheet_spec(s);
   // the sheet covers x in [0, length], y in [-width/2, width/2]; its top starts at the water level
   // and float_sheet then lowers it to its hydrostatic draft
   sheet.origin = {0.5 * d, -0.5 * s.ice.width + 0.5 * d, s.water.level - 0.5 * d};

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "icedem/build/sheet.hpp"
+#include "icedem/calibration/bending.hpp"
 #include "icedem/core/simulation.hpp"
 #include "icedem/core/timestep.hpp"
 #include "icedem/scenario/scenario.hpp"
@@ -28,5 +29,8 @@ struct Model {
 // cannot be built (e.g. a mesh that fails to load) and a set time step above the stability limit
 // (unless allowed) throw InputError naming the key.
 Model build_model(const Scenario& s, int threads = -1);
+
+// The three-point bending test a scenario of kind three_point_bending describes.
+BendingSpec bending_spec(const Scenario& s, int threads = -1);
 
 }  // namespace icedem

@@ -387,6 +387,10 @@ inline const std::vector<std::pair<std::string, StructureKind>> kind_names{
     {"plane", StructureKind::plane},
     {"mesh", StructureKind::mesh}};
 
+inline const std::vector<std::pair<std::string, ScenarioKind>> scenario_kind_names{
+    {"ice_structure", ScenarioKind::ice_structure},
+    {"three_point_bending", ScenarioKind::three_point_bending}};
+
 template <typename E>
 std::string name_of(E value, const std::vector<std::pair<std::string, E>>& options) {
   for (const auto& [n, v] : options) {

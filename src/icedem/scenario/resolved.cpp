@@ -16,9 +16,20 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
   const auto v3 = [](const Vec3& v) { return toml::array{v.x, v.y, v.z}; };
   toml::table root;
   if (!s.title.empty()) root.insert("title", s.title);
-  root.insert("provenance", toml::table{{"icedem_version", version},
-                                        {"scenario", s.source},
-                                        {"seed", static_cast<std::int64_t>(s.run.seed)}});
+  toml::table provenance{{"icedem_version", version},
+                         {"scenario", s.source},
+                         {"seed", static_cast<std::int64_t>(s.run.seed)}};
+  if (s.bond.derived) {
+    const BondDerivation& d = *s.bond.derived;
+    provenance.insert("bond_strength_from",
+                      fmt::format("ice.flexural_strength = {} Pa at D / h = {}: the fit gives "
+                                  "sigma_f = {} Pa for bond strength {} Pa (Eq. 6); fit: {}",
+                                  d.flexural_strength, d.diameter_ratio, d.fitted_strength,
+                                  d.reference_bond_strength, d.fit));
+  }
+  root.insert("provenance", std::move(provenance));
+  const bool bending = s.kind == ScenarioKind::three_point_bending;
+  if (bending) root.insert("kind", name_of(s.kind, scenario_kind_names));
   root.insert("ice", toml::table{{"length", s.ice.length},
                                  {"width", s.ice.width},
                                  {"thickness", s.ice.thickness},
@@ -42,13 +53,28 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
   };
   root.insert("contact", contact(s.contact));
   root.insert("wall_contact", contact(s.wall_contact));
-  root.insert("water", toml::table{{"enabled", s.water.enabled},
-                                   {"density", s.water.density},
-                                   {"level", s.water.level},
-                                   {"drag", s.water.drag},
-                                   {"rotational_drag", s.water.rotational_drag},
-                                   {"added_mass", s.water.added_mass},
-                                   {"current", v3(s.water.current)}});
+  if (bending) {
+    root.insert("bending", toml::table{{"span", s.bending.span},
+                                       {"support_diameter", s.bending.support_diameter},
+                                       {"platen_diameter", s.bending.platen_diameter},
+                                       {"quasi_static_periods", s.bending.quasi_static_periods},
+                                       {"stop_fraction", s.bending.stop_fraction},
+                                       {"max_deflection", s.bending.max_deflection}});
+    toml::table& b = *root["bending"].as_table();
+    if (s.bending.platen_speed > 0.0) {
+      b.insert("platen_speed", s.bending.platen_speed);
+    } else {
+      b.insert("platen_speed", "auto");
+    }
+  }
+  if (!bending)
+    root.insert("water", toml::table{{"enabled", s.water.enabled},
+                                     {"density", s.water.density},
+                                     {"level", s.water.level},
+                                     {"drag", s.water.drag},
+                                     {"rotational_drag", s.water.rotational_drag},
+                                     {"added_mass", s.water.added_mass},
+                                     {"current", v3(s.water.current)}});
   toml::table structures;
   for (const StructureScenario& st : s.structures) {
     toml::table t{{"kind", name_of(st.kind, kind_names)},
@@ -84,11 +110,12 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
   }
   if (!s.structures.empty()) root.insert("structure", std::move(structures));
   const auto edge = [](EdgeBoundary e) { return name_of(e, edge_names); };
-  root.insert("boundary", toml::table{{"x_min", edge(s.boundary.x_min)},
-                                      {"x_max", edge(s.boundary.x_max)},
-                                      {"y_min", edge(s.boundary.y_min)},
-                                      {"y_max", edge(s.boundary.y_max)},
-                                      {"push_velocity", s.boundary.push_velocity}});
+  if (!bending)
+    root.insert("boundary", toml::table{{"x_min", edge(s.boundary.x_min)},
+                                        {"x_max", edge(s.boundary.x_max)},
+                                        {"y_min", edge(s.boundary.y_min)},
+                                        {"y_max", edge(s.boundary.y_max)},
+                                        {"push_velocity", s.boundary.push_velocity}});
   toml::table run{{"duration", s.run.duration},
                   {"time_step_safety", s.run.time_step_safety},
                   {"seed", static_cast<std::int64_t>(s.run.seed)},
@@ -105,6 +132,7 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
                                     {"snapshot_interval", s.output.snapshot_interval},
                                     {"checkpoint_interval", s.output.checkpoint_interval},
                                     {"progress_interval", s.output.progress_interval}});
+  if (bending) root["output"].as_table()->erase("checkpoint_interval");
   toml::table analysis{{"structure", s.analysis.structure},
                        {"start_time", s.analysis.start_time},
                        {"lowpass_frequency", s.analysis.lowpass_frequency},
@@ -117,7 +145,7 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
   if (s.analysis.flexural_strength) {
     analysis.insert("flexural_strength", *s.analysis.flexural_strength);
   }
-  root.insert("analysis", std::move(analysis));
+  if (!bending) root.insert("analysis", std::move(analysis));
   std::ostringstream out;
   out << "# Resolved scenario: every value this run used, in SI units (m, s, kg, N, Pa).\n"
       << "# Written by icedem " << version << "; `icedem run` reads it back unchanged.\n";
@@ -147,8 +175,9 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
     }
   };
   if (const toml::node* t = root.get("title")) out << "\ntitle = " << value(*t) << "\n";
-  for (const char* name : {"provenance", "ice", "bond", "contact", "wall_contact", "water",
-                           "structure", "boundary", "run", "output", "analysis"}) {
+  if (const toml::node* t = root.get("kind")) out << "kind = " << value(*t) << "\n";
+  for (const char* name : {"provenance", "ice", "bending", "bond", "contact", "wall_contact",
+                           "water", "structure", "boundary", "run", "output", "analysis"}) {
     const toml::table* t = root[name].as_table();
     if (t == nullptr) continue;
     bool leaves = false;

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/scenario/reader.hpp"
 
@@ -41,8 +42,10 @@ bool valid_name(const std::string& name) {
 // ---------------------------------------------------------------------------------------------
 // sections
 
-void read_ice(Reader& r, IceScenario& ice) {
-  ice.length = r.number("ice.length", Dim::length, std::nullopt, positive);
+// A bending specimen's length defaults to span + thickness (set by read_bending).
+void read_ice(Reader& r, IceScenario& ice, bool bending) {
+  ice.length = r.number("ice.length", Dim::length, bending ? std::optional(0.0) : std::nullopt,
+                        bending ? non_negative : positive);
   ice.width = r.number("ice.width", Dim::length, std::nullopt, positive);
   ice.thickness = r.number("ice.thickness", Dim::length, std::nullopt, positive);
   ice.particle_diameter = r.number("ice.particle_diameter", Dim::length, std::nullopt, positive);
@@ -52,12 +55,12 @@ void read_ice(Reader& r, IceScenario& ice) {
                               "particles cannot represent the sheet",
                               ice.particle_diameter, ice.thickness));
   }
-  if (ice.particle_diameter > std::min(ice.length, ice.width)) {
+  if (ice.particle_diameter > (ice.length > 0.0 ? std::min(ice.length, ice.width) : ice.width)) {
     throw r.error("ice.particle_diameter", "larger than the sheet");
   }
   // the generator's lattice: refuse sheets that cannot be held in memory before building them
   const double d = ice.particle_diameter;
-  const double particles = std::floor(ice.length / d) *
+  const double particles = std::floor(std::max(ice.length, 20.0 * ice.thickness) / d) *
                            std::floor(ice.width / (0.5 * std::sqrt(3.0) * d)) *
                            std::max(1.0, std::round(ice.thickness / d));
   if (!(particles <= max_particles)) {
@@ -70,6 +73,39 @@ void read_ice(Reader& r, IceScenario& ice) {
   ice.packing = r.choice("ice.packing", Packing::square, packing_names);
   ice.size_dispersion = r.number("ice.size_dispersion", Dim::none, 0.0, half_open(0.0, 0.5));
   ice.position_jitter = r.number("ice.position_jitter", Dim::none, 0.0, half_open(0.0, 0.25));
+  if (!bending) {
+    ice.flexural_strength = r.optional_number("ice.flexural_strength", Dim::pressure, positive);
+    ice.calibration = r.string("ice.calibration", "");
+    if (!ice.calibration.empty() && !std::filesystem::path(ice.calibration).is_absolute()) {
+      const auto base = std::filesystem::path(r.file()).parent_path();
+      ice.calibration = (base / ice.calibration).lexically_normal().string();
+    }
+  }
+}
+
+void read_bending(Reader& r, Scenario& s) {
+  BendingScenario& b = s.bending;
+  const double h = s.ice.thickness;
+  b.span = r.number("bending.span", Dim::length, 6.0 * h, positive);
+  if (s.ice.length == 0.0) s.ice.length = b.span + h;
+  if (!(b.span + s.ice.particle_diameter <= s.ice.length * (1.0 + 1e-12))) {
+    throw r.error("bending.span", fmt::format("{} m leaves no particle over the supports of a "
+                                              "{} m specimen (ice.length)",
+                                              b.span, s.ice.length));
+  }
+  b.support_diameter = r.number("bending.support_diameter", Dim::length, h, positive);
+  b.platen_diameter = r.number("bending.platen_diameter", Dim::length, h, positive);
+  r.known().insert("bending.platen_speed");
+  if (const toml::node* n = r.find("bending.platen_speed");
+      n != nullptr && n->value_exact<std::string>() && *n->value_exact<std::string>() == "auto") {
+    b.platen_speed = 0.0;
+  } else if (n != nullptr) {
+    b.platen_speed = r.number("bending.platen_speed", Dim::velocity, std::nullopt, positive);
+  }
+  b.quasi_static_periods =
+      r.number("bending.quasi_static_periods", Dim::none, 20.0, closed(1.0, 1e4));
+  b.stop_fraction = r.number("bending.stop_fraction", Dim::none, 0.3, {Range::open_open, 0.0, 1.0});
+  b.max_deflection = r.number("bending.max_deflection", Dim::length, 0.0, non_negative);
 }
 
 void read_contact(Reader& r, const std::string& s, ContactScenario& c, const ContactScenario& def) {
@@ -81,9 +117,47 @@ void read_contact(Reader& r, const std::string& s, ContactScenario& c, const Con
   c.restitution = r.number(s + ".restitution", Dim::none, def.restitution, open_closed(0.0, 1.0));
 }
 
+// Eq. 6 of the paper with the tool's own fit (or the one in ice.calibration): the bond strength
+// that gives the ice's flexural strength at the sheet's D / h.
+BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& strength) {
+  for (const char* key : {"bond.strength", "bond.tensile_strength", "bond.shear_strength"}) {
+    if (r.has(key)) {
+      throw r.error(key,
+                    "give either ice.flexural_strength (the bond strength is then derived "
+                    "from it) or the bond strength, not both");
+    }
+  }
+  StrengthFit fit;
+  try {
+    fit = s.ice.calibration.empty() ? builtin_strength_fit() : read_strength_fit(s.ice.calibration);
+  } catch (const std::runtime_error& e) {
+    throw r.error("ice.calibration", e.what());
+  }
+  BondDerivation d;
+  d.flexural_strength = *s.ice.flexural_strength;
+  d.diameter_ratio = s.ice.particle_diameter / s.ice.thickness;
+  if (d.diameter_ratio < fit.min_ratio * (1.0 - 1e-9) ||
+      d.diameter_ratio > fit.max_ratio * (1.0 + 1e-9)) {
+    throw r.error("ice.flexural_strength",
+                  fmt::format("D / h = {:.4g} is outside the range of the calibration fit's "
+                              "bending tests, {:.4g} to {:.4g} ({})",
+                              d.diameter_ratio, fit.min_ratio, fit.max_ratio, fit.source));
+  }
+  d.fitted_strength = fit.at(d.diameter_ratio);
+  d.reference_bond_strength = fit.reference_bond_strength;
+  d.fit = fmt::format("{} (a = {:.6g} Pa, b = {:.6g}, c = {:.6g} Pa{})", fit.source, fit.a, fit.b,
+                      fit.c, fit.settings.empty() ? "" : "; " + fit.settings);
+  strength = fit.bond_strength(d.flexural_strength, d.diameter_ratio);
+  return d;
+}
+
 void read_bond(Reader& r, const Scenario& s, BondScenario& b) {
-  const std::optional<double> strength =
-      r.optional_number("bond.strength", Dim::pressure, positive);
+  std::optional<double> strength = r.optional_number("bond.strength", Dim::pressure, positive);
+  if (s.ice.flexural_strength) {
+    double derived = 0.0;
+    b.derived = derive_bond_strength(r, s, derived);
+    strength = derived;
+  }
   if (!strength && !(r.has("bond.tensile_strength") && r.has("bond.shear_strength"))) {
     throw r.error("bond.strength", "missing required value (a stress in Pa, kPa, MPa, GPa)");
   }
@@ -231,8 +305,11 @@ void read_structures(Reader& r, const Scenario& s, toml::table& root,
   }
 }
 
-void read_run(Reader& r, RunScenario& run) {
-  run.duration = r.number("run.duration", Dim::time, std::nullopt, positive);
+// A bending test stops after failure: its duration is only a limit (0: none), and it runs
+// without gravity by default (sigma_f = 3 F S / (2 b h^2) leaves the self-weight out).
+void read_run(Reader& r, RunScenario& run, bool bending) {
+  run.duration = r.number("run.duration", Dim::time, bending ? std::optional(0.0) : std::nullopt,
+                          bending ? non_negative : positive);
   r.known().insert("run.time_step");
   if (const toml::node* n = r.find("run.time_step");
       n != nullptr && n->value_exact<std::string>() && *n->value_exact<std::string>() == "auto") {
@@ -243,14 +320,19 @@ void read_run(Reader& r, RunScenario& run) {
   run.time_step_safety = r.number("run.time_step_safety", Dim::none, 0.5, open_closed(0.0, 1.0));
   run.seed = static_cast<std::uint64_t>(r.integer("run.seed", 1, 0, INT64_MAX));
   run.threads = static_cast<int>(r.integer("run.threads", 0, 0, 1024));
-  run.gravity = r.number("run.gravity", Dim::acceleration, 9.81, non_negative);
+  run.gravity = r.number("run.gravity", Dim::acceleration, bending ? 0.0 : 9.81, non_negative);
   run.allow_unstable_time_step = r.boolean("run.allow_unstable_time_step", false);
 }
 
-void read_output(Reader& r, const RunScenario& run, OutputScenario& o) {
-  o.force_interval = r.number("output.force_interval", Dim::time, 1e-3, positive);
-  o.snapshot_interval = r.number("output.snapshot_interval", Dim::time, 0.1, non_negative);
-  o.checkpoint_interval = r.number("output.checkpoint_interval", Dim::time, 0.1, non_negative);
+// A bending test samples and snapshots at intervals chosen from its estimated time to failure
+// (0: automatic) and writes no checkpoints.
+void read_output(Reader& r, const RunScenario& run, OutputScenario& o, bool bending) {
+  o.force_interval = r.number("output.force_interval", Dim::time, bending ? 0.0 : 1e-3,
+                              bending ? non_negative : positive);
+  o.snapshot_interval =
+      r.number("output.snapshot_interval", Dim::time, bending ? 0.0 : 0.1, non_negative);
+  o.checkpoint_interval =
+      bending ? 0.0 : r.number("output.checkpoint_interval", Dim::time, 0.1, non_negative);
   o.progress_interval = r.number("output.progress_interval", Dim::time, 2.0, positive);
   if (run.time_step > 0.0 && o.force_interval < run.time_step) {
     throw r.error("output.force_interval", fmt::format("{} s is shorter than the time step {} s",
@@ -272,6 +354,7 @@ void read_analysis(Reader& r, const Scenario& s, AnalysisScenario& a) {
   a.floor_fraction = r.number("analysis.floor_fraction", Dim::none, 0.2, half_open(0.0, 1.0));
   a.psd_segment = r.number("analysis.psd_segment", Dim::time, 10.0, positive);
   a.flexural_strength = r.optional_number("analysis.flexural_strength", Dim::pressure, positive);
+  if (!a.flexural_strength) a.flexural_strength = s.ice.flexural_strength;
   a.elastic_modulus = r.number("analysis.elastic_modulus", Dim::pressure, 60e6, positive);
   a.poisson_ratio = r.number("analysis.poisson_ratio", Dim::none, 0.3, half_open(0.0, 0.5));
   a.reference = r.string("analysis.reference", "");
@@ -406,6 +489,25 @@ std::string resolve_override_key(const toml::table& root, const Override& o) {
   return key;
 }
 
+// The sections of an ice-structure run after the bonds.
+void read_sheet_run(Reader& r, Scenario& s, toml::table& root) {
+  read_water(r, s.water);
+  if (s.water.enabled && !(s.ice.density < s.water.density)) {
+    throw r.error("ice.density", fmt::format("ice of {} kg/m^3 does not float in water of {} "
+                                             "kg/m^3",
+                                             s.ice.density, s.water.density));
+  }
+  read_structures(r, s, root, s.structures);
+  s.boundary.x_min = r.choice("boundary.x_min", EdgeBoundary::free, edge_names);
+  s.boundary.x_max = r.choice("boundary.x_max", EdgeBoundary::roller, edge_names);
+  s.boundary.y_min = r.choice("boundary.y_min", EdgeBoundary::roller, edge_names);
+  s.boundary.y_max = r.choice("boundary.y_max", EdgeBoundary::roller, edge_names);
+  s.boundary.push_velocity = r.number("boundary.push_velocity", Dim::velocity, 0.0, non_negative);
+  read_run(r, s.run, false);
+  read_output(r, s.run, s.output, false);
+  read_analysis(r, s, s.analysis);
+}
+
 }  // namespace
 
 InputError Scenario::error(const std::string& key, const std::string& what) const {
@@ -457,28 +559,23 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
   std::optional<InputError> first;
   try {
     s.title = r.string("title", "");
-    read_ice(r, s.ice);
+    s.kind = r.choice("kind", ScenarioKind::ice_structure, scenario_kind_names);
+    const bool bending = s.kind == ScenarioKind::three_point_bending;
+    read_ice(r, s.ice, bending);
+    if (bending) read_bending(r, s);
     const ContactScenario particle_defaults{2.5e6, 2.5e5, 0.2, 0.3};
     read_contact(r, "contact", s.contact, particle_defaults);
     ContactScenario wall_defaults = s.contact;
-    wall_defaults.friction = 0.15;
+    wall_defaults.friction = bending ? 0.0 : 0.15;  // bending: frictionless rollers and platen
     read_contact(r, "wall_contact", s.wall_contact, wall_defaults);
     read_bond(r, s, s.bond);
-    read_water(r, s.water);
-    if (s.water.enabled && !(s.ice.density < s.water.density)) {
-      throw r.error("ice.density", fmt::format("ice of {} kg/m^3 does not float in water of {} "
-                                               "kg/m^3",
-                                               s.ice.density, s.water.density));
+    if (bending) {  // no water, structures, boundaries or load analysis
+      s.water.enabled = false;
+      read_run(r, s.run, true);
+      read_output(r, s.run, s.output, true);
+    } else {
+      read_sheet_run(r, s, root);
     }
-    read_structures(r, s, root, s.structures);
-    s.boundary.x_min = r.choice("boundary.x_min", EdgeBoundary::free, edge_names);
-    s.boundary.x_max = r.choice("boundary.x_max", EdgeBoundary::roller, edge_names);
-    s.boundary.y_min = r.choice("boundary.y_min", EdgeBoundary::roller, edge_names);
-    s.boundary.y_max = r.choice("boundary.y_max", EdgeBoundary::roller, edge_names);
-    s.boundary.push_velocity = r.number("boundary.push_velocity", Dim::velocity, 0.0, non_negative);
-    read_run(r, s.run);
-    read_output(r, s.run, s.output);
-    read_analysis(r, s, s.analysis);
   } catch (const InputError& e) {
     first = e;
   }
@@ -515,6 +612,22 @@ Scenario load_scenario(const std::string& file, const std::vector<Override>& ove
   return parse_scenario(text.str(), file, overrides);
 }
 
+double parse_stress_option(const std::string& option, const std::string& text) {
+  toml::table root;
+  try {
+    const toml::table parsed = toml::parse("v = " + text);
+    if (const auto d = parsed["v"].value<double>()) {
+      root.insert(option, *d);
+    } else {
+      root.insert(option, text);
+    }
+  } catch (const toml::parse_error&) {
+    root.insert(option, text);
+  }
+  Reader r(root, "");
+  return r.number(option, Dim::pressure, std::nullopt, positive);
+}
+
 const std::vector<std::string>& scenario_keys() {
   static const std::vector<std::string> keys = [] {
     // the keys a full scenario reads: every kind of structure once
@@ -539,7 +652,8 @@ duration = 1.0
       toml::table root = toml::parse(text, std::string_view("keys"));
       Reader r(root, "keys");
       Scenario s;
-      read_ice(r, s.ice);
+      r.choice("kind", ScenarioKind::ice_structure, scenario_kind_names);
+      read_ice(r, s.ice, false);
       read_contact(r, "contact", s.contact, {1, 1, 0, 1});
       read_contact(r, "wall_contact", s.wall_contact, {1, 1, 0, 1});
       read_bond(r, s, s.bond);
@@ -549,10 +663,20 @@ duration = 1.0
         r.choice(std::string("boundary.") + e, EdgeBoundary::free, edge_names);
       }
       r.number("boundary.push_velocity", Dim::velocity, 0.0);
-      read_run(r, s.run);
-      read_output(r, s.run, s.output);
+      read_run(r, s.run, false);
+      read_output(r, s.run, s.output, false);
       read_analysis(r, s, s.analysis);
       r.string("title", "");
+      all.insert(r.known().begin(), r.known().end());
+    }
+    {  // the bending test's own keys
+      toml::table root = toml::parse(base, std::string_view("keys"));
+      Reader r(root, "keys");
+      Scenario s;
+      read_ice(r, s.ice, true);
+      read_bending(r, s);
+      read_run(r, s.run, true);
+      read_output(r, s.run, s.output, true);
       all.insert(r.known().begin(), r.known().end());
     }
     all.insert({"structure.file", "structure.scale"});  // mesh (needs a file to be read)

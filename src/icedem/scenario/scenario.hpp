@@ -18,6 +18,11 @@
 
 namespace icedem {
 
+enum class ScenarioKind : std::uint8_t {
+  ice_structure,        // a level-ice sheet driven against structures (the default)
+  three_point_bending,  // a virtual three-point bending test of a bonded beam ([bending])
+};
+
 struct IceScenario {
   double length = 0.0;             // along x, the drive direction [m]
   double width = 0.0;              // along y [m]
@@ -27,16 +32,40 @@ struct IceScenario {
   Packing packing = Packing::square;
   double size_dispersion = 0.0;  // [-]
   double position_jitter = 0.0;  // [-]
+  // sigma_f of the ice: the bond strength is derived from it by the calibration fit [Pa]
+  std::optional<double> flexural_strength;
+  std::string calibration;  // fit.json of a sweep for that derivation; "": the built-in fit
+};
+
+// The three-point bending test: the [ice] section is the specimen (length along the span).
+struct BendingScenario {
+  double span = 0.0;                   // between the supports [m]; default 6 x thickness
+  double support_diameter = 0.0;       // [m]; default the thickness
+  double platen_diameter = 0.0;        // [m]; default the thickness
+  double platen_speed = 0.0;           // [m/s]; 0: automatic (quasi_static_periods)
+  double quasi_static_periods = 20.0;  // first-mode periods to the estimated failure [-]
+  double stop_fraction = 0.3;          // stop once the force falls below this x its peak [-]
+  double max_deflection = 0.0;         // [m]; 0: the modelled thickness
+};
+
+// How the bond strength was derived from ice.flexural_strength (Eq. 6 of the paper).
+struct BondDerivation {
+  double flexural_strength = 0.0;        // sigma_f of the ice [Pa]
+  double diameter_ratio = 0.0;           // D / h [-]
+  double fitted_strength = 0.0;          // the fit's sigma_f at that ratio [Pa]
+  double reference_bond_strength = 0.0;  // the sweep's bond strength sigma_b0 [Pa]
+  std::string fit;                       // where the fit came from
 };
 
 struct BondScenario {
-  double tensile_strength = 0.0;   // [Pa]
-  double shear_strength = 0.0;     // [Pa]
-  double normal_stiffness = 0.0;   // Kn [N/m]
-  double shear_stiffness = 0.0;    // Ks [N/m]
-  double radius_multiplier = 1.0;  // lambda [-]
-  double damping_ratio = 0.2;      // bond dashpot [-]
-  double gap_tolerance = 0.0;      // pairs closer than this are bonded [m]
+  double tensile_strength = 0.0;          // [Pa]
+  double shear_strength = 0.0;            // [Pa]
+  double normal_stiffness = 0.0;          // Kn [N/m]
+  double shear_stiffness = 0.0;           // Ks [N/m]
+  double radius_multiplier = 1.0;         // lambda [-]
+  double damping_ratio = 0.2;             // bond dashpot [-]
+  double gap_tolerance = 0.0;             // pairs closer than this are bonded [m]
+  std::optional<BondDerivation> derived;  // set when the strength came from ice.flexural_strength
 };
 
 struct ContactScenario {
@@ -119,7 +148,9 @@ struct Scenario {
   std::string file;    // the scenario file as given
   std::string source;  // the file the scenario came from first (provenance.scenario, or file)
   std::string title;
+  ScenarioKind kind = ScenarioKind::ice_structure;
   IceScenario ice;
+  BendingScenario bending;
   BondScenario bond;
   ContactScenario contact;
   ContactScenario wall_contact;
@@ -150,6 +181,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
 // The scenario with every value actually used, as TOML that load_scenario reads back to the same
 // values (version and seed recorded in a [provenance] table, ignored on reading).
 std::string resolved_toml(const Scenario& s, const std::string& version);
+
+// A command-line value with an optional unit ("60.6 kPa", "1.5e5"): a stress [Pa], positive.
+// Throws InputError naming the option.
+double parse_stress_option(const std::string& option, const std::string& text);
 
 // Every key a scenario may contain, "section.key" (structure keys as "structure.KEY").
 const std::vector<std::string>& scenario_keys();
