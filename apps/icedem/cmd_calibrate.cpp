@@ -165,7 +165,8 @@ std::pair<BendingResult, double> run_test(const Scenario& s, const fs::path& out
     if (test.done()) break;
     test.advance();
     const auto now = std::chrono::steady_clock::now();
-    if (!o.quiet && now - last_progress > std::chrono::seconds(2)) {
+    if (!o.quiet &&
+        std::chrono::duration<double>(now - last_progress).count() > s.output.progress_interval) {
       last_progress = now;
       const BendingSample& q = test.samples().back();
       std::cerr << fmt::format(
@@ -257,6 +258,16 @@ struct Case {
   std::string error;
 };
 
+// D/h of the modelled specimen: 1 / layers (the nominal ratio when h / D is a whole number)
+double modelled_ratio(const Case& c) {
+  return c.scenario.ice.particle_diameter / c.result.thickness;
+}
+
+// A number, or an empty field when there is none (NaN).
+std::string field(double v, const char* spec = "{:.7g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string();
+}
+
 std::string settings_text(const Scenario& s) {
   return fmt::format(
       "{} packing, bond Kn = {:.4g} N/m, Ks = {:.4g} N/m, contact Kn = {:.4g} N/m, friction "
@@ -276,13 +287,13 @@ std::string sweep_table(const std::vector<Case>& cases, const StrengthFit& fit, 
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Case& c : cases) {
     const BendingResult& r = c.result;
-    const double fitted = fit.at(c.ratio);
+    const double fitted = fit.at(c.scenario.ice.particle_diameter / r.thickness);
     md << fmt::format(
         "| {:.3g} | {:.3f} | {} | {} | {:.4g} | {:.4g} | {:.3f} | {:.4g} | {:+.3f} | {} | {:.4g} | "
         "{} | {:.0f} |\n",
         c.size, c.ratio, r.layers, r.particles, r.peak_force, r.flexural_strength / 1e6,
         r.flexural_strength / bond0, fitted / 1e6, (r.flexural_strength - fitted) / 1e6,
-        r.theory_available ? fmt::format("{:.3f}", r.slope / r.theory.slope) : "-",
+        r.theory_available ? field(r.slope / r.theory.slope, "{:.3f}") : "-",
         r.apparent_modulus / 1e6, r.broken, c.wall);
   }
   const double scale = bond0 / paper_bond;  // Eq. 4 is linear in the bond strength
@@ -299,6 +310,37 @@ std::string sweep_table(const std::vector<Case>& cases, const StrengthFit& fit, 
   return md.str();
 }
 
+// One row per test; the fit's columns are empty without a fit, the result's after an error.
+std::string sweep_csv(const std::vector<Case>& cases, const StrengthFit* fit, double bond0) {
+  std::string csv =
+      "size_m,diameter_ratio,modelled_ratio,particle_diameter_m,layers,rows,particles,bonds,"
+      "peak_force_N,flexural_strength_Pa,strength_ratio,fitted_Pa,residual_Pa,"
+      "first_break_force_N,elastic_slope_N_per_m,theory_slope_N_per_m,"
+      "theory_first_break_strength_Pa,apparent_modulus_Pa,broken_bonds,failed,time_step_s,steps,"
+      "wall_s,error\n";
+  for (const Case& c : cases) {
+    const BendingResult& r = c.result;
+    if (!c.error.empty()) {
+      csv += fmt::format("{},{},,{},,,,,,,,,,,,,,,,,,,,\"{}\"\n", c.size, c.ratio,
+                         c.scenario.ice.particle_diameter, c.error);
+      continue;
+    }
+    const double x = modelled_ratio(c);
+    const double fitted = fit != nullptr ? fit->at(x) : std::nan("");
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f},\n",
+                    c.size, c.ratio, x, c.scenario.ice.particle_diameter, r.layers, r.rows,
+                    r.particles, r.bonds, field(r.peak_force), field(r.flexural_strength),
+                    field(r.flexural_strength / bond0, "{:.5g}"), field(fitted),
+                    field(r.flexural_strength - fitted, "{:.5g}"), field(r.first_break_force),
+                    field(r.slope), r.theory_available ? field(r.theory.slope) : "",
+                    r.theory_available ? field(r.theory.first_break_strength) : "",
+                    field(r.apparent_modulus, "{:.6g}"), r.broken, r.failed ? 1 : 0,
+                    field(r.dt, "{:.5g}"), r.steps, c.wall);
+  }
+  return csv;
+}
+
 std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
   std::vector<Override> out;
   for (const std::string& s : sets) out.push_back(parse_override(s));
@@ -306,6 +348,7 @@ std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
 }
 
 int run_sweep(const SweepOpts& o) {
+  if (o.sizes.empty()) throw InputError("", 0, "--sizes", "give at least one size");
   for (double v : o.sizes) {
     if (!(v > 0.0) || !std::isfinite(v)) {
       throw InputError("", 0, "--sizes", fmt::format("{} is not a positive size in m", v));
@@ -330,6 +373,14 @@ int run_sweep(const SweepOpts& o) {
     base_text = t.str();
   }
   const std::vector<Override> user = overrides_of(o.sets);
+  for (const Override& ov : user) {
+    for (const char* key : {"ice.thickness", "ice.width", "ice.particle_diameter", "kind"}) {
+      if (ov.key == key) {
+        throw InputError("--set " + ov.key + "=" + ov.value, 0, ov.key,
+                         "the sweep sets this key for every case (use --sizes and --ratios)");
+      }
+    }
+  }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = o.jobs > 0 ? o.jobs : cores;
   // every case is read (and its test built) before anything runs or the folder is touched
@@ -350,6 +401,21 @@ int run_sweep(const SweepOpts& o) {
         throw InputError(base_name, 0, "kind", "the sweep needs a three_point_bending scenario");
       }
       check_bending_spec(c.scenario);
+      if (!cases.empty() && std::fabs(c.scenario.bending.span / size -
+                                      cases.front().scenario.bending.span / cases.front().size) >
+                                1e-9 * c.scenario.bending.span / size) {
+        throw InputError(base_name, 0, "bending.span",
+                         "a span given as a length does not scale with the specimen: the cases "
+                         "would not be similar (leave bending.span at its default, 6 x thickness)");
+      }
+      for (const Case& other : cases) {
+        if (other.name == c.name) {
+          throw InputError("", 0, "--ratios",
+                           fmt::format("two cases would be {} (a size and ratio given twice, or "
+                                       "closer than the folder names tell apart)",
+                                       c.name));
+        }
+      }
       cases.push_back(std::move(c));
     }
   }
@@ -400,11 +466,16 @@ int run_sweep(const SweepOpts& o) {
     pool.emplace_back(worker);
   }
   for (std::thread& t : pool) t.join();
+  // the table of the tests first: it is kept whatever happens to the fit
+  write_text_atomic(out / "sweep.csv", sweep_csv(cases, nullptr, bond0));
   for (const Case& c : cases) {
-    if (!c.error.empty()) throw std::runtime_error(fmt::format("case {}: {}", c.name, c.error));
+    if (!c.error.empty()) {
+      throw std::runtime_error(fmt::format("case {}: {} (the other tests are in {})", c.name,
+                                           c.error, (out / "sweep.csv").string()));
+    }
   }
 
-  // the fit, over the tests in which the beam failed
+  // the fit, over the tests in which the beam failed, at the modelled D/h (1 / layers)
   std::vector<double> x, y;
   for (const Case& c : cases) {
     if (!c.result.failed) {
@@ -412,35 +483,18 @@ int run_sweep(const SweepOpts& o) {
                                c.name, c.result.stop_reason);
       continue;
     }
-    x.push_back(c.ratio);
+    x.push_back(modelled_ratio(c));
     y.push_back(c.result.flexural_strength);
   }
   StrengthFit fit;
   try {
     fit = fit_strength(x, y, bond0);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("no fit: {}", e.what()));
+    throw std::runtime_error(
+        fmt::format("no fit: {} (the tests are in {})", e.what(), (out / "sweep.csv").string()));
   }
   fit.settings = settings_text(cases.front().scenario);
-  std::string csv =
-      "size_m,diameter_ratio,particle_diameter_m,layers,rows,particles,bonds,peak_force_N,"
-      "flexural_strength_Pa,strength_ratio,fitted_Pa,residual_Pa,first_break_force_N,"
-      "elastic_slope_N_per_m,theory_slope_N_per_m,theory_first_break_strength_Pa,"
-      "apparent_modulus_Pa,broken_bonds,failed,time_step_s,steps,wall_s\n";
-  for (const Case& c : cases) {
-    const BendingResult& r = c.result;
-    const double fitted = fit.at(c.ratio);
-    csv += fmt::format(
-        "{},{},{},{},{},{},{},{:.7g},{:.7g},{:.5g},{:.7g},{:.5g},{:.7g},{:.7g},{},{},{:.6g},{},{},"
-        "{:.5g},{},{:.1f}\n",
-        c.size, c.ratio, c.scenario.ice.particle_diameter, r.layers, r.rows, r.particles, r.bonds,
-        r.peak_force, r.flexural_strength, r.flexural_strength / bond0, fitted,
-        r.flexural_strength - fitted, r.first_break_force, r.slope,
-        r.theory_available ? fmt::format("{:.7g}", r.theory.slope) : "",
-        r.theory_available ? fmt::format("{:.7g}", r.theory.first_break_strength) : "",
-        r.apparent_modulus, r.broken, r.failed ? 1 : 0, r.dt, r.steps, c.wall);
-  }
-  write_text_atomic(out / "sweep.csv", csv);
+  write_text_atomic(out / "sweep.csv", sweep_csv(cases, &fit, bond0));
   write_text_atomic(out / "fit.json", strength_fit_json(fit));
   const std::string table = sweep_table(cases, fit, bond0);
   write_text_atomic(out / "sweep.md", table);

@@ -130,6 +130,7 @@ std::uint64_t scenario_hash(Scenario s) {
   s.run.threads = 0;
   s.output.progress_interval = 1.0;
   s.source.clear();
+  s.bond.derived.reset();  // a resumed run reads the resolved file, which holds the strength itself
   Fnv1a h;
   h.text(resolved_toml(s, ""));
   return h.h;

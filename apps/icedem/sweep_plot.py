@@ -26,7 +26,7 @@ sizes = sorted({float(r["size_m"]) for r in rows})
 markers = "osD^v<>"
 for k, size in enumerate(sizes):
     pts = [r for r in rows if float(r["size_m"]) == size]
-    x = np.array([float(r["diameter_ratio"]) for r in pts])
+    x = np.array([float(r["modelled_ratio"]) for r in pts])
     y = np.array([float(r["flexural_strength_Pa"]) for r in pts]) / 1e6
     failed = np.array([r["failed"] == "1" for r in pts])
     m = markers[k % len(markers)]
@@ -35,7 +35,8 @@ for k, size in enumerate(sizes):
         ax.plot(x[~failed], y[~failed], m, color="grey", label=f"{size:g} m, did not fail")
     r = np.array([float(p["residual_Pa"]) for p in pts]) / 1e6
     res.plot(x, r, m, mfc="none", ms=7)
-xs = np.linspace(min(float(r["diameter_ratio"]) for r in rows), max(float(r["diameter_ratio"]) for r in rows), 300)
+xs = np.linspace(min(float(r["modelled_ratio"]) for r in rows if r["modelled_ratio"]),
+                 max(float(r["modelled_ratio"]) for r in rows if r["modelled_ratio"]), 300)
 a, b, c = fit["a_Pa"], fit["b"], fit["c_Pa"]
 ax.plot(xs, (a * np.exp(-xs / b) + c) / 1e6, "k-",
         label=f"fit: {a / 1e6:.3g} exp(-D/h / {b:.3g}) + {c / 1e6:.3g} MPa")
@@ -44,7 +45,7 @@ ax.plot(xs, scale * (1.67 * np.exp(-xs / 0.2) + 0.23), "r--",
         label="paper Eq. 4: 1.67 exp(-D/h / 0.2) + 0.23 MPa"
         + (f" (x {scale:.3g})" if abs(scale - 1) > 1e-12 else ""))
 ax.axhline(bond0 / 1e6 * 6 * np.pi / 32, color="tab:blue", ls=":", lw=1,
-           label="beam theory, one bond in pure bending: 6 pi / 32 sigma_b")
+           label="6 pi / 32 sigma_b: one bond in pure bending at M = F S / 4")
 ax.set_ylabel("flexural strength sigma_f [MPa]")
 ax.set_title(f"Three-point bending, bond strength {bond0 / 1e6:.3g} MPa")
 ax.grid(alpha=0.3)

@@ -2,9 +2,12 @@
 # The bending test from the command line (`icedem run` of a three_point_bending scenario), a
 # small `icedem calibrate sweep`, and `icedem calibrate bond-strength` with the built-in fit and
 # with the sweep's: outputs, JSON, the arithmetic of Eq. 6, and bad input (exit 2).
-# usage: calibrate.sh ICEDEM SCENARIO PYTHON WORKDIR  (PYTHON: one with numpy and matplotlib)
+# An ice run whose bond strength comes from ice.flexural_strength records it and resumes.
+# usage: calibrate.sh ICEDEM SCENARIO PYTHON WORKDIR ICE_SCENARIO
+#   (PYTHON: one with numpy and matplotlib; ICE_SCENARIO: a small ice-structure scenario with
+#   `strength = ...` in its [bond] section and D = h)
 set -u
-icedem=$1 scenario=$2 python=$3 work=$4
+icedem=$1 scenario=$2 python=$3 work=$4 ice=$5
 rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
@@ -57,7 +60,7 @@ fit = json.load(open(sys.argv[1] + "/fit.json"))
 rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
 sse = 0.0
 for r in rows:
-    x = float(r["diameter_ratio"])
+    x = float(r["modelled_ratio"])
     model = fit["a_Pa"] * math.exp(-x / fit["b"]) + fit["c_Pa"]
     assert abs(model - float(r["fitted_Pa"])) <= 1e-4 * model
     sse += (float(r["flexural_strength_Pa"]) - model) ** 2
@@ -104,4 +107,34 @@ for bad in "--flexural-strength '60.6 kN' --diameter-ratio 1" \
 done
 out=$("$icedem" calibrate bond-strength --flexural-strength "60.6 kN" --diameter-ratio 1 2>&1)
 printf '%s' "$out" | grep -q "option '--flexural-strength'" || fail "the error does not name the option: $out"
+
+# sweeps on one core and on two give the same fit (each test runs on one thread either way)
+"$icedem" calibrate sweep --out "$work/one" --sizes 0.1 --ratios 1,0.5,0.3333333333333333 \
+  --jobs 1 --quiet --no-plot > /dev/null || fail "sweep --jobs 1"
+"$icedem" calibrate sweep --out "$work/two" --sizes 0.1 --ratios 1,0.5,0.3333333333333333 \
+  --jobs 2 --quiet --no-plot > /dev/null || fail "sweep --jobs 2"
+cmp -s "$work/one/fit.json" "$work/two/fit.json" || fail "the fit depends on --jobs"
+# the sweep owns the specimen's size keys
+out=$("$icedem" calibrate sweep --out "$work/x" --set ice.thickness=0.2 --no-plot 2>&1); rc=$?
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "use --sizes" || fail "--set ice.thickness: $rc $out"
+out=$("$icedem" calibrate sweep --out "$work/x" --ratios 1,0.5,0.5,0.25 --no-plot 2>&1); rc=$?
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "two cases would be" || fail "a ratio twice: $rc $out"
+[ ! -e "$work/x" ] || fail "a refused sweep wrote its folder"
+
+# an ice run with the bond strength derived from ice.flexural_strength: recorded, and resumable
+derived="$work/derived.toml"
+sed -e '/^strength = /d' -e 's/^\[ice\]$/[ice]\nflexural_strength = "60.6 kPa"/' "$ice" > "$derived"
+"$icedem" run "$derived" --out "$work/derived" --quiet --duration 0.05 \
+  --set output.checkpoint_interval=0.01 > /dev/null || fail "run with ice.flexural_strength"
+grep -q '^bond_strength_from = "ice.flexural_strength = 60600 Pa at D / h = 1' \
+  "$work/derived/scenario.resolved.toml" || fail "the derivation is not recorded"
+want=$(json "$work/b.json" "d['bond_strength_Pa']")
+"$python" - "$work/derived/scenario.resolved.toml" "$want" <<'PY' || fail "the derived bond strength"
+import sys, tomllib
+t = tomllib.load(open(sys.argv[1], "rb"))
+assert abs(t["bond"]["tensile_strength"] - float(sys.argv[2])) <= 1e-9 * float(sys.argv[2])
+assert t["analysis"]["flexural_strength"] == 60600.0
+PY
+"$icedem" run --resume --out "$work/derived" --duration 0.08 --quiet > /dev/null \
+  || fail "resume of a run with a derived bond strength"
 echo PASS

@@ -76,6 +76,20 @@ TEST(LatticeBeamTheory, CompressionStifferThanTensionMovesTheNeutralAxisUp) {
   EXPECT_NEAR(t.neutral_axis, 2.0 / 3.0 * 0.05, 1e-12);
 }
 
+TEST(LatticeBeamTheory, AWiderBeamCarriesProportionallyMore) {
+  // rows side by side share the load: the failure load grows with them, the strength does not,
+  // whether tension or (with weak shear bonds) shear governs
+  for (const double tau_c : {0.6e6, 0.01e6}) {
+    const ParallelBondLaw bond{kKn, kKs, 0.6e6, tau_c, 0.0};
+    const LatticeBeamTheory one = lattice_beam_theory(4, 1, 0.025, 0.6, bond, kKn, 1.0);
+    const LatticeBeamTheory four = lattice_beam_theory(4, 4, 0.025, 0.6, bond, kKn, 1.0);
+    EXPECT_NEAR(four.first_break_force, 4.0 * one.first_break_force, 1e-9 * four.first_break_force);
+    EXPECT_NEAR(four.first_break_strength, one.first_break_strength,
+                1e-9 * one.first_break_strength);
+    EXPECT_EQ(four.first_break_in_tension, tau_c > 0.1e6) << tau_c;
+  }
+}
+
 TEST(LatticeBeamTheory, RejectsAnImpossibleBeam) {
   const ParallelBondLaw bond{kKn, kKs, 0.6e6, 0.6e6, 0.0};
   EXPECT_THROW(lattice_beam_theory(0, 1, 0.1, 0.6, bond, kKn, 1.0), std::invalid_argument);
@@ -168,13 +182,25 @@ TEST(Bending, RecordsForceAgainstDisplacementUntilFailure) {
   EXPECT_DOUBLE_EQ(r.flexural_strength, 1.5 * r.peak_force * 0.6 / (0.1 * 0.1 * 0.1));
 }
 
-TEST(Bending, RejectsABeamShorterThanItsSpan) {
+TEST(Bending, LengthensABeamThatWouldNotReachItsSupports) {
   BendingSpec spec = beam(0.1, 2);
-  spec.beam.length = 0.3;
-  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
-  spec = beam(0.1, 2);
+  spec.beam.length = 0.3;  // the span is 0.6 m
+  const BendingTest t(spec);
+  EXPECT_EQ(t.result().columns, 13);  // centres from -0.3 to 0.3 m: over both supports
+}
+
+TEST(Bending, RejectsWhatCannotBeTested) {
+  BendingSpec spec = beam(0.1, 2);
   spec.stop_fraction = 1.5;
   EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+  spec = beam(0.1, 2);
+  spec.sim.bond.ks = 0.0;  // no shear stiffness: no bending stiffness, no loading rate
+  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+  spec = beam(0.1, 2);
+  spec.time_step = 1e-3;  // far above the stability limit
+  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+  spec.allow_unstable_time_step = true;
+  EXPECT_NO_THROW(BendingTest{spec});
 }
 
 }  // namespace

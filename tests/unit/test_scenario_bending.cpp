@@ -87,6 +87,8 @@ TEST(BendingScenario, RejectsASpanThatLeavesNoSupport) {
   }
   EXPECT_THROW((void)parse_scenario(bending + "[bending]\nstop_fraction = 1.0\n", "b.toml"),
                InputError);
+  // a set time step with the automatic sampling interval is fine
+  EXPECT_NO_THROW((void)parse_scenario(bending + "[run]\ntime_step = 1e-6\n", "b.toml"));
   EXPECT_THROW((void)parse_scenario(bending + "[bending]\nplaten_speed = -1.0\n", "b.toml"),
                InputError);
 }
@@ -168,6 +170,14 @@ TEST(FlexuralStrength, ErrorsNameTheKey) {
   std::string missing = sheet;
   missing.insert(missing.find("[structure]"), "calibration = \"no-such-fit.json\"\n");
   expect(missing, "ice.calibration", "cannot open the fit file");
+  std::string alone = sheet;
+  alone.erase(alone.find("flexural_strength"),
+              alone.find("[structure]") - alone.find("flexural_strength"));
+  alone.insert(alone.find("[structure]"), "calibration = \"fit.json\"\n[bond]\nstrength = 1e5\n");
+  expect(alone, "ice.calibration", "which is not given");
+  std::string hexagonal = sheet;
+  hexagonal.insert(hexagonal.find("[structure]"), "packing = \"hexagonal\"\n");
+  expect(hexagonal, "ice.flexural_strength", "this sheet has hexagonal packing");
   std::string negative = sheet;
   negative.replace(negative.find("\"60.6 kPa\""), 10, "-5.0");
   expect(negative, "ice.flexural_strength", "must be positive");

@@ -99,6 +99,12 @@ TEST(StrengthFit, BadFitFilesNameTheFileAndTheField) {
                         "rms_residual_Pa": 0, "max_residual_Pa": 0})")
                 .find("must be positive"),
             std::string::npos);
+  // a fit that is no strength somewhere in its range
+  EXPECT_NE(message(R"({"a_Pa": -2e6, "b": 0.2, "c_Pa": 1e5, "reference_bond_strength_Pa": 1,
+                        "min_diameter_ratio": 0.1, "max_diameter_ratio": 1, "points": 3,
+                        "rms_residual_Pa": 0, "max_residual_Pa": 0})")
+                .find("not a strength"),
+            std::string::npos);
   EXPECT_THROW(read_strength_fit("/nonexistent/fit.json"), std::runtime_error);
 }
 

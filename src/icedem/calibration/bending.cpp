@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "icedem/build/bonding.hpp"
 #include "icedem/core/timestep.hpp"
 
@@ -75,8 +77,9 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double d, double spa
   const double sigma_per_force =
       curvature_per_force * (kt * d * (z0 - z[0]) / area + k_bend * d * rb / inertia);
   double tau_per_force = 0.0;
-  for (double v : tk) tau_per_force = std::max(tau_per_force, 0.5 * v / area);
-  for (double v : s) tau_per_force = std::max(tau_per_force, 0.5 * v / area);
+  // s and tk are per row for a shear force of 1 per row; V = F / 2 shared by the rows
+  for (double v : tk) tau_per_force = std::max(tau_per_force, 0.5 * v / (rows * area));
+  for (double v : s) tau_per_force = std::max(tau_per_force, 0.5 * v / (rows * area));
   const double f_tension = bond.sigma_c / sigma_per_force;
   const double f_shear =
       tau_per_force > 0.0 ? bond.tau_c / tau_per_force : std::numeric_limits<double>::infinity();
@@ -98,13 +101,11 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
         "bending test needs positive D, span, support and platen diameters and periods, a "
         "non-negative speed and a stop fraction in (0, 1)");
   }
-  // an odd number of columns centred on x = 0, one column under the platen
-  // (a length of an even number of diameters, e.g. span + thickness, rounds up whatever the
-  // rounding of length / d)
-  const int half = std::max(1, static_cast<int>(std::lround((beam.length / d - 1.0) / 2.0 + 1e-9)));
-  if (0.5 * spec.span > half * d * (1.0 + 1e-9)) {
-    throw std::invalid_argument("the span is longer than the beam");
-  }
+  // an odd number of columns centred on x = 0, one column under the platen: the nearest to the
+  // length (a length of an even number of diameters, e.g. span + thickness, rounds up whatever
+  // the rounding of length / d), and at least enough to reach over the supports
+  const int half = std::max({1, static_cast<int>(std::lround((beam.length / d - 1.0) / 2.0 + 1e-9)),
+                             static_cast<int>(std::ceil(0.5 * spec.span / d - 1e-9))});
   beam.length = (2 * half + 1) * d;
   beam.origin = {-half * d, 0.0, 0.5 * d};
   ParticleStore& ps = sim_.particles;
@@ -149,12 +150,25 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   speed_ = spec.platen_speed > 0.0 ? spec.platen_speed
                                    : failure_deflection / (spec.quasi_static_periods * period_);
   t_fail_ = failure_deflection / speed_ + 0.5 * period_;  // with the ramp
+  if (!(theory_.slope > 0.0) || !std::isfinite(period_) || !(speed_ > 0.0) ||
+      !std::isfinite(speed_) || !std::isfinite(t_fail_)) {
+    throw std::invalid_argument(
+        "the beam has no finite bending stiffness (a bond stiffness of zero?): no quasi-static "
+        "loading rate follows");
+  }
   max_deflection_ = spec.max_deflection > 0.0 ? spec.max_deflection : h_;
 
   if (spec.time_step > 0.0) sim_.set_dt(spec.time_step);
   sim_.prepare();
   const TimeStepEstimate est = auto_time_step(sim_, spec.time_step_safety);
-  if (spec.time_step <= 0.0) sim_.set_dt(est.dt);
+  if (spec.time_step <= 0.0) {
+    sim_.set_dt(est.dt);
+  } else if (spec.time_step > est.critical && !spec.allow_unstable_time_step) {
+    throw std::invalid_argument(
+        fmt::format("run.time_step {:.4g} s exceeds this beam's stability limit {:.4g} s (the "
+                    "automatic choice is {:.4g} s)",
+                    spec.time_step, est.critical, est.dt));
+  }
   interval_ = spec.sample_interval > 0.0 ? spec.sample_interval : t_fail_ / 1000.0;
   steps_per_sample_ =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_ / sim_.dt())));

@@ -50,7 +50,7 @@ struct BendingSpec {
   double platen_speed = 0.0;      // [m/s]; 0: automatic, from quasi_static_periods
   // automatic speed: the estimated failure deflection is reached after this many periods of the
   // beam's first bending mode
-  double quasi_static_periods = 25.0;
+  double quasi_static_periods = 20.0;
   double stop_fraction = 0.3;   // after the peak, stop once the force falls below this x peak
   double max_deflection = 0.0;  // stop when the platen has moved this far [m]; 0: the thickness
   double max_time = 0.0;        // stop at this simulated time [s]; 0: no limit
@@ -60,7 +60,8 @@ struct BendingSpec {
   double radius_multiplier = 1.0;    // lambda [-]
   double time_step = 0.0;            // [s]; 0: automatic
   double time_step_safety = 0.5;
-  double sample_interval = 0.0;  // [s]; 0: the estimated time to failure / 1000
+  bool allow_unstable_time_step = false;  // a set time step above the stability limit
+  double sample_interval = 0.0;           // [s]; 0: the estimated time to failure / 1000
 };
 
 struct BendingSample {

@@ -145,6 +145,12 @@ StrengthFit parse_strength_fit(const std::string& text, const std::string& sourc
                     "must be positive",
                     source));
   }
+  for (double r : {f.min_ratio, 0.5 * (f.min_ratio + f.max_ratio), f.max_ratio}) {
+    if (!(f.at(r) > 0.0) || !std::isfinite(f.at(r))) {
+      throw std::runtime_error(fmt::format(
+          "{}: the fit gives sigma_f = {} Pa at D/h = {}: not a strength", source, f.at(r), r));
+    }
+  }
   if (j.contains("settings") && j["settings"].is_string()) f.settings = j["settings"];
   f.source = source;
   return f;

@@ -97,6 +97,7 @@ BendingSpec bending_spec(const Scenario& s, int threads) {
   b.radius_multiplier = s.bond.radius_multiplier;
   b.time_step = s.run.time_step;
   b.time_step_safety = s.run.time_step_safety;
+  b.allow_unstable_time_step = s.run.allow_unstable_time_step;
   b.sample_interval = s.output.force_interval;
   return b;
 }

@@ -60,7 +60,9 @@ void read_ice(Reader& r, IceScenario& ice, bool bending) {
   }
   // the generator's lattice: refuse sheets that cannot be held in memory before building them
   const double d = ice.particle_diameter;
-  const double particles = std::floor(std::max(ice.length, 20.0 * ice.thickness) / d) *
+  // (a bending specimen's default length, span + thickness, is known only later: 20 h bounds it)
+  const double length = ice.length > 0.0 ? ice.length : 20.0 * ice.thickness;
+  const double particles = std::floor(length / d) *
                            std::floor(ice.width / (0.5 * std::sqrt(3.0) * d)) *
                            std::max(1.0, std::round(ice.thickness / d));
   if (!(particles <= max_particles)) {
@@ -76,6 +78,11 @@ void read_ice(Reader& r, IceScenario& ice, bool bending) {
   if (!bending) {
     ice.flexural_strength = r.optional_number("ice.flexural_strength", Dim::pressure, positive);
     ice.calibration = r.string("ice.calibration", "");
+    if (!ice.calibration.empty() && !ice.flexural_strength) {
+      throw r.error("ice.calibration",
+                    "a calibration fit is used only to derive the bond strength from "
+                    "ice.flexural_strength, which is not given");
+    }
     if (!ice.calibration.empty() && !std::filesystem::path(ice.calibration).is_absolute()) {
       const auto base = std::filesystem::path(r.file()).parent_path();
       ice.calibration = (base / ice.calibration).lexically_normal().string();
@@ -143,11 +150,26 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
                               "bending tests, {:.4g} to {:.4g} ({})",
                               d.diameter_ratio, fit.min_ratio, fit.max_ratio, fit.source));
   }
+  // a fit is made for one lattice: its packing must be the sheet's
+  const std::string packing = name_of(s.ice.packing, packing_names);
+  if (!fit.settings.empty() && fit.settings.rfind(packing + " packing", 0) != 0) {
+    throw r.error("ice.flexural_strength",
+                  fmt::format("the calibration fit ({}) was made for other settings ({}); this "
+                              "sheet has {} packing: run `icedem calibrate sweep --set "
+                              "ice.packing={}` and give its fit.json as ice.calibration",
+                              fit.source, fit.settings, packing, packing));
+  }
   d.fitted_strength = fit.at(d.diameter_ratio);
   d.reference_bond_strength = fit.reference_bond_strength;
   d.fit = fmt::format("{} (a = {:.6g} Pa, b = {:.6g}, c = {:.6g} Pa{})", fit.source, fit.a, fit.b,
                       fit.c, fit.settings.empty() ? "" : "; " + fit.settings);
   strength = fit.bond_strength(d.flexural_strength, d.diameter_ratio);
+  if (!(strength > 0.0) || !std::isfinite(strength)) {
+    throw r.error("ice.flexural_strength",
+                  fmt::format("the calibration fit ({}) gives sigma_f = {} Pa at D / h = {}: no "
+                              "bond strength follows",
+                              fit.source, d.fitted_strength, d.diameter_ratio));
+  }
   return d;
 }
 
@@ -334,7 +356,7 @@ void read_output(Reader& r, const RunScenario& run, OutputScenario& o, bool bend
   o.checkpoint_interval =
       bending ? 0.0 : r.number("output.checkpoint_interval", Dim::time, 0.1, non_negative);
   o.progress_interval = r.number("output.progress_interval", Dim::time, 2.0, positive);
-  if (run.time_step > 0.0 && o.force_interval < run.time_step) {
+  if (run.time_step > 0.0 && o.force_interval > 0.0 && o.force_interval < run.time_step) {
     throw r.error("output.force_interval", fmt::format("{} s is shorter than the time step {} s",
                                                        o.force_interval, run.time_step));
   }
