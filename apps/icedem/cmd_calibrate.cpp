@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -119,11 +120,13 @@ std::pair<BendingResult, double> run_test(const Scenario& s, const fs::path& out
                                           const BendingOutputs& o, int threads = -1) {
   const auto t0 = std::chrono::steady_clock::now();
   BendingTest test = make_test(s, threads);
-  std::FILE* csv = std::fopen((out / "bending.csv").c_str(), "wb");
-  std::FILE* breaks = std::fopen((out / "breaks.csv").c_str(), "wb");
+  // closed however the test ends
+  using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+  File csv_file(std::fopen((out / "bending.csv").c_str(), "wb"), &std::fclose);
+  File breaks_file(std::fopen((out / "breaks.csv").c_str(), "wb"), &std::fclose);
+  std::FILE* const csv = csv_file.get();
+  std::FILE* const breaks = breaks_file.get();
   if (csv == nullptr || breaks == nullptr) {
-    if (csv != nullptr) std::fclose(csv);
-    if (breaks != nullptr) std::fclose(breaks);
     throw std::runtime_error(fmt::format("cannot write into '{}'", out.string()));
   }
   std::fputs("time_s,platen_displacement_m,deflection_m,force_N,support_reactions_N,broken_bonds\n",
@@ -176,8 +179,8 @@ std::pair<BendingResult, double> run_test(const Scenario& s, const fs::path& out
     }
   }
   snapshot();
-  std::fclose(csv);
-  std::fclose(breaks);
+  csv_file.reset();  // the records are complete before bending.json says the test is done
+  breaks_file.reset();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BendingResult r = test.result();
   write_text_atomic(out / "bending.json", result_json(s, r, wall).dump(2) + "\n");

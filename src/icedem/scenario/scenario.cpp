@@ -39,6 +39,12 @@ bool valid_name(const std::string& name) {
   });
 }
 
+// A file named in the scenario: a relative path is relative to the scenario file's folder.
+std::string beside_scenario(const Reader& r, const std::string& file) {
+  if (std::filesystem::path(file).is_absolute()) return file;
+  return (std::filesystem::path(r.file()).parent_path() / file).lexically_normal().string();
+}
+
 // ---------------------------------------------------------------------------------------------
 // sections
 
@@ -83,10 +89,7 @@ void read_ice(Reader& r, IceScenario& ice, bool bending) {
                     "a calibration fit is used only to derive the bond strength from "
                     "ice.flexural_strength, which is not given");
     }
-    if (!ice.calibration.empty() && !std::filesystem::path(ice.calibration).is_absolute()) {
-      const auto base = std::filesystem::path(r.file()).parent_path();
-      ice.calibration = (base / ice.calibration).lexically_normal().string();
-    }
+    if (!ice.calibration.empty()) ice.calibration = beside_scenario(r, ice.calibration);
   }
 }
 
@@ -270,10 +273,7 @@ void read_structure(Reader& r, const Scenario& s, const std::string& p, const st
       st.file = r.string(p + ".file", std::nullopt);
       st.scale = r.number(p + ".scale", Dim::none, 1.0, positive);
       st.position = r.vector3(p + ".position", Dim::length, Vec3{});
-      if (!std::filesystem::path(st.file).is_absolute()) {
-        const auto base = std::filesystem::path(r.file()).parent_path();
-        st.file = (base / st.file).lexically_normal().string();
-      }
+      st.file = beside_scenario(r, st.file);
       if (!std::filesystem::exists(st.file)) {
         throw r.error(p + ".file", fmt::format("mesh file '{}' does not exist", st.file));
       }
