@@ -57,6 +57,9 @@ add_library(icedem_core STATIC
   src/icedem/io/stl.cpp
   src/icedem/io/vtk.cpp
   src/icedem/io/checkpoint.cpp
+  src/icedem/io/atomic_file.cpp
+  src/icedem/io/output_folder.cpp
+  src/icedem/io/records.cpp
   src/icedem/scenario/scenario.cpp
   src/icedem/scenario/resolved.cpp
   src/icedem/scenario/build.cpp
@@ -69,6 +72,9 @@ add_library(icedem_core STATIC
   src/icedem/build/bench_sheet.cpp
   src/icedem/calibration/bending.cpp
   src/icedem/calibration/strength_fit.cpp
+  src/icedem/calibration/bending_run.cpp
+  src/icedem/calibration/sweep.cpp
+  src/icedem/run/ice_run.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
@@ -85,6 +91,8 @@ add_executable(icedem
   apps/icedem/main.cpp
   apps/icedem/cmd_bench.cpp
   apps/icedem/cmd_run.cpp
+  apps/icedem/cmd_check.cpp
+  apps/icedem/cmd_analyze.cpp
   apps/icedem/cmd_report.cpp
   apps/icedem/cmd_calibrate.cpp
   ${CMAKE_BINARY_DIR}/generated/report_script.cpp

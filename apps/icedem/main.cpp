@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   icedem::cli::Action run;
   icedem::cli::add_bench_command(app, run);
   icedem::cli::add_run_command(app, run);
+  icedem::cli::add_check_command(app, run);
+  icedem::cli::add_analyze_command(app, run);
   icedem::cli::add_report_command(app, run);
   icedem::cli::add_calibrate_command(app, run);
   try {

@@ -5,7 +5,6 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -20,42 +19,6 @@ namespace icedem {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-double to_double(std::string_view s, const std::string& file, int line) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || end != s.data() + s.size() || !std::isfinite(v)) {
-    throw InputError(file, line, "", fmt::format("'{}' is not a finite number", s));
-  }
-  return v;
-}
-
-// Calls row(cells, line) for every non-empty line after the header; a line with another number
-// of values than the header's is an error naming the file and line.
-template <class Row>
-void for_each_row(std::istream& in, const std::string& file, std::size_t columns, Row&& row) {
-  std::string line;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != columns) {
-      throw InputError(file, n, "",
-                       fmt::format("{} values where the header names {}", cells.size(), columns));
-    }
-    row(cells, n);
-  }
-}
 
 // The figures of a measured record: [measured] max_force_N and mean_peak_force_N, optional
 // [paper_dem] with the same keys.
@@ -109,58 +72,10 @@ nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysi
 
 }  // namespace
 
-LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure) {
-  std::ifstream in(forces_csv);
-  if (!in) throw InputError(forces_csv, 0, "", "cannot open the load record");
-  std::string header;
-  std::getline(in, header);
-  const auto names = split(header);
-  if (names.empty() || names[0] != "time_s") {
-    throw InputError(forces_csv, 1, "", "not a forces.csv of icedem (no time_s column)");
-  }
-  std::size_t column = 0;
-  LoadRecord r;
-  const std::string suffix = "_ice_load_N";
-  for (std::size_t k = 1; k < names.size(); ++k) {
-    const std::string_view n = names[k];
-    if (n.size() <= suffix.size() || n.substr(n.size() - suffix.size()) != suffix) continue;
-    const std::string name(n.substr(0, n.size() - suffix.size()));
-    if (structure.empty() || name == structure) {
-      column = k;
-      r.structure = name;
-      break;
-    }
-  }
-  if (column == 0) {
-    throw InputError(forces_csv, 1, "",
-                     structure.empty() ? "no structure's ice load in this record"
-                                       : fmt::format("no ice load of a structure '{}'", structure));
-  }
-  for_each_row(in, forces_csv, names.size(), [&](const auto& cells, int n) {
-    r.time.push_back(to_double(cells[0], forces_csv, n));
-    r.load.push_back(to_double(cells[column], forces_csv, n));
-  });
-  return r;
-}
-
 FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& s,
                                  const std::string& structure) {
-  std::ifstream in(breaks_csv);
-  if (!in) throw InputError(breaks_csv, 0, "", "cannot open the break record");
-  std::string header;
+  const BreakRecord r = read_break_record(breaks_csv);
   FailureSummary out;
-  if (!std::getline(in, header)) return out;  // an empty file: no bond has broken
-  const auto names = split(header);
-  const auto column = [&](std::string_view name) -> std::ptrdiff_t {
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? -1 : it - names.begin();
-  };
-  const std::ptrdiff_t c_time = column("time_s"), c_mode = column("mode"), c_x = column("x_m"),
-                       c_y = column("y_m"), c_sigma = column("sigma_Pa"),
-                       c_bending = column("bending_sigma_Pa");
-  if (c_time != 0 || c_mode < 0 || c_x < 0 || c_y < 0 || c_sigma < 0) {
-    throw InputError(breaks_csv, 1, "", "not a breaks.csv of icedem");
-  }
   // the axis of the structure analysed, as it moves
   const StructureScenario* axis = nullptr;
   for (const StructureScenario& st : s.structures) {
@@ -170,30 +85,33 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
       break;
     }
   }
-  if (c_bending >= 0) out.bending_dominated = 0;
+  if (r.has_bending) out.bending_dominated = 0;
   std::vector<double> distance;
-  for_each_row(in, breaks_csv, names.size(), [&](const auto& cells, int n) {
-    const auto cell = [&](std::ptrdiff_t c) { return cells[static_cast<std::size_t>(c)]; };
+  for (std::size_t k = 0; k < r.size(); ++k) {
     ++out.breaks;
-    if (cell(c_mode) == "shear") {
+    if (!r.tension[k]) {
       ++out.in_shear;
     } else {
       ++out.in_tension;
-      if (c_bending >= 0) {
-        const double sigma = to_double(cell(c_sigma), breaks_csv, n);
-        const double bending = to_double(cell(c_bending), breaks_csv, n);
-        if (bending > sigma - bending) ++out.bending_dominated;
-      }
+      if (r.has_bending && r.bending[k] > r.sigma[k] - r.bending[k]) ++out.bending_dominated;
     }
     if (axis != nullptr) {
-      const double t = to_double(cell(c_time), breaks_csv, n);
-      const Vec3 centre = axis->position + (axis->velocity * t) * axis->direction;
-      distance.push_back(std::hypot(to_double(cell(c_x), breaks_csv, n) - centre.x,
-                                    to_double(cell(c_y), breaks_csv, n) - centre.y));
+      const Vec3 centre = axis->position + (axis->velocity * r.time[k]) * axis->direction;
+      distance.push_back(std::hypot(r.x[k] - centre.x, r.y[k] - centre.y));
     }
-  });
+  }
   if (!distance.empty()) out.median_distance_from_axis = median(distance);
   return out;
+}
+
+LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& s) {
+  const LoadRecord record =
+      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
+  LoadAnalysis a = analyze_load(record, s);
+  const fs::path breaks = fs::path(dir) / "breaks.csv";
+  if (fs::exists(breaks)) a.failure = summarize_failure(breaks.string(), s, a.structure);
+  write_load_analysis(dir, a, s);
+  return a;
 }
 
 LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {

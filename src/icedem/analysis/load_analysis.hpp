@@ -13,18 +13,10 @@
 #include "icedem/analysis/iso19906.hpp"
 #include "icedem/analysis/peaks.hpp"
 #include "icedem/analysis/psd.hpp"
+#include "icedem/io/records.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem {
-
-struct LoadRecord {
-  std::string structure;           // the structure whose ice load it is
-  std::vector<double> time, load;  // [s], [N]
-};
-
-// Reads the `NAME_ice_load_N` column of forces.csv (the first structure's when `structure` is
-// empty). Throws InputError naming the file (and line) for a missing file, column or bad row.
-LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure);
 
 // How the bonds failed, from a run's breaks.csv.
 struct FailureSummary {
@@ -69,5 +61,10 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& scenario);
 // analysis.json into dir and adds the headline figures to
 // dir/summary.json (created when missing).
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s);
+
+// The analysis of a run folder: its forces.csv (with the scenario's [analysis] choices) and, when
+// present, its breaks.csv; the results are written into the folder (write_load_analysis).
+// Throws InputError for a record that is missing, malformed or too short to analyse.
+LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& scenario);
 
 }  // namespace icedem

@@ -158,16 +158,11 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   }
   max_deflection_ = spec.max_deflection > 0.0 ? spec.max_deflection : h_;
 
-  if (spec.time_step > 0.0) sim_.set_dt(spec.time_step);
-  sim_.prepare();
-  const TimeStepEstimate est = auto_time_step(sim_, spec.time_step_safety);
-  if (spec.time_step <= 0.0) {
-    sim_.set_dt(est.dt);
-  } else if (spec.time_step > est.critical && !spec.allow_unstable_time_step) {
-    throw std::invalid_argument(
-        fmt::format("run.time_step {:.4g} s exceeds this beam's stability limit {:.4g} s (the "
-                    "automatic choice is {:.4g} s)",
-                    spec.time_step, est.critical, est.dt));
+  try {
+    (void)choose_time_step(sim_, spec.time_step, spec.time_step_safety,
+                           spec.allow_unstable_time_step, "beam");
+  } catch (const UnstableTimeStep& e) {
+    throw std::invalid_argument(std::string("run.time_step ") + e.what());
   }
   interval_ = spec.sample_interval > 0.0 ? spec.sample_interval : t_fail_ / 1000.0;
   steps_per_sample_ =

@@ -107,4 +107,20 @@ TimeStepEstimate auto_time_step(const Simulation& sim, double safety, int steps_
   return est;
 }
 
+TimeStepEstimate choose_time_step(Simulation& sim, double requested, double safety,
+                                  bool allow_unstable, const std::string& what) {
+  if (requested > 0.0) sim.set_dt(requested);
+  sim.prepare();
+  const TimeStepEstimate est = auto_time_step(sim, safety);
+  if (requested <= 0.0) {
+    sim.set_dt(est.dt);
+  } else if (requested > est.critical && !allow_unstable) {
+    throw UnstableTimeStep(
+        fmt::format("{:.4g} s exceeds this {}'s stability limit {:.4g} s (the "
+                    "automatic choice is {:.4g} s)",
+                    requested, what, est.critical, est.dt));
+  }
+  return est;
+}
+
 }  // namespace icedem

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace icedem {
@@ -32,5 +33,17 @@ struct TimeStepEstimate {
 //  contact_time: so that a collision is resolved by enough steps for its restitution.
 TimeStepEstimate auto_time_step(const Simulation& sim, double safety = 0.5,
                                 int steps_per_contact = 10);
+
+// A time step set above the stability limit (and not allowed to be).
+class UnstableTimeStep : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// The one place that sets a prepared simulation's step: `requested` when it is > 0, else the
+// automatic one. A requested step above the stability limit throws UnstableTimeStep ("{dt} s
+// exceeds this {what}'s stability limit ...") unless `allow_unstable`. Returns the estimate.
+TimeStepEstimate choose_time_step(Simulation& sim, double requested, double safety,
+                                  bool allow_unstable, const std::string& what);
 
 }  // namespace icedem

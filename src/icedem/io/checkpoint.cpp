@@ -1,6 +1,7 @@
 #include "icedem/io/checkpoint.hpp"
 
 #include "icedem/core/fnv.hpp"
+#include "icedem/io/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -548,29 +549,6 @@ std::uint64_t load_u64(std::string_view buf, std::size_t at) {
 
 std::string error_text(int err) { return std::strerror(err); }
 
-// Writes all of data to a new file at path, and flushes it to the disk.
-void write_file_synced(const std::filesystem::path& path, const std::string& data) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, fmt::format("cannot be created: {}", error_text(errno)));
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t k = ::write(fd, data.data() + done, data.size() - done);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) {
-      const int err = errno;
-      ::close(fd);
-      fail(path, fmt::format("cannot be written: {}", error_text(err)));
-    }
-    done += static_cast<std::size_t>(k);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail(path, fmt::format("cannot be flushed to disk: {}", error_text(err)));
-  }
-  if (::close(fd) != 0) fail(path, fmt::format("cannot be closed: {}", error_text(errno)));
-}
-
 }  // namespace
 
 void save_checkpoint(const std::filesystem::path& path, const Simulation& sim,
@@ -586,27 +564,10 @@ void save_checkpoint(const std::filesystem::path& path, const Simulation& sim,
   const std::uint64_t sum = fnv1a(w.buf);
   w.scalar(sum);
 
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
   try {
-    write_file_synced(tmp, w.buf);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);  // atomic replacement (POSIX rename)
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    fail(path, fmt::format("cannot be renamed into place: {}", ec.message()));
-  }
-  // make the rename itself durable: flush the folder's entry (best effort)
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+    write_file_atomic(path, w.buf);
+  } catch (const FileWriteError& e) {
+    fail(path, e.reason());
   }
 }
 

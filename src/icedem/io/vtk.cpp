@@ -1,5 +1,7 @@
 #include "icedem/io/vtk.hpp"
 
+#include "icedem/io/atomic_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -163,45 +165,6 @@ std::string xml_escape(std::string_view s) {
   return e;
 }
 
-// Removes the temporary file unless the write went through.
-struct TmpFileGuard {
-  fs::path path;
-  bool done = false;
-  ~TmpFileGuard() {
-    if (!done) {
-      std::error_code ec;
-      fs::remove(path, ec);
-    }
-  }
-};
-
-// Writes path + ".tmp" with write_body(stream), then renames it onto path.
-template <class Body>
-void write_atomically(const fs::path& path, Body&& write_body) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    const std::error_code err(errno, std::generic_category());
-    throw std::runtime_error(fmt::format("cannot write {}: cannot create {}: {}", path.string(),
-                                         tmp.string(), err.message()));
-  }
-  TmpFileGuard guard{tmp};
-  write_body(out);
-  out.close();
-  if (!out) {
-    throw std::runtime_error(fmt::format("cannot write {}: write error on {} (disk full?)",
-                                         path.string(), tmp.string()));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    throw std::runtime_error(fmt::format("cannot write {}: cannot rename {} onto it: {}",
-                                         path.string(), tmp.string(), ec.message()));
-  }
-  guard.done = true;
-}
-
 // Throws unless the stores that write_vtp reads agree in their lengths and every bond joins two
 // existing particles.
 void check_stores(const fs::path& path, const Simulation& sim) {
@@ -254,7 +217,7 @@ void write_vtp(const fs::path& path, const Simulation& sim) {
     }
   }
 
-  write_atomically(path, [&](std::ostream& out) {
+  write_stream_atomic(path, [&](std::ostream& out) {
     Base64Stream b64(out);
     constexpr std::string_view in4 = "        ";
     out << "<?xml version=\"1.0\"?>\n"
@@ -334,7 +297,7 @@ void write_vtp(const fs::path& path, const Simulation& sim) {
 }
 
 void write_pvd(const fs::path& path, const std::vector<PvdEntry>& entries) {
-  write_atomically(path, [&](std::ostream& out) {
+  write_stream_atomic(path, [&](std::ostream& out) {
     out << "<?xml version=\"1.0\"?>\n"
            "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
            "  <Collection>\n";

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "icedem/build/bonding.hpp"
@@ -164,21 +165,24 @@ Model build_model(const Scenario& s, int threads) {
     const double len = norm(rel);
     m.drive.push_back(len > 0.0 ? rel / len : st.direction);
   }
-  if (s.run.time_step > 0.0) sim.set_dt(s.run.time_step);
-  sim.prepare();
-  m.time_step = auto_time_step(sim, s.run.time_step_safety);
-  const TimeStepEstimate& est = m.time_step;
-  if (s.run.time_step <= 0.0) {
-    sim.set_dt(est.dt);
-  } else if (s.run.time_step > est.critical && !s.run.allow_unstable_time_step) {
-    throw s.error("run.time_step",
-                  fmt::format("{:.4g} s exceeds this model's stability limit {:.4g} s (the "
-                              "automatic choice is {:.4g} s); set run.allow_unstable_time_step = "
-                              "true to run it anyway",
-                              s.run.time_step, est.critical, est.dt));
+  try {
+    m.time_step = choose_time_step(sim, s.run.time_step, s.run.time_step_safety,
+                                   s.run.allow_unstable_time_step, "model");
+  } catch (const UnstableTimeStep& e) {
+    throw s.error(
+        "run.time_step",
+        std::string(e.what()) + "; set run.allow_unstable_time_step = true to run it anyway");
   }
   m.modelled_thickness = m.sheet.layers * d;
   return m;
+}
+
+std::string thickness_note(const Model& m, const Scenario& s) {
+  if (std::fabs(m.modelled_thickness - s.ice.thickness) <= 0.01 * s.ice.thickness) return "";
+  return fmt::format(
+      "note: the sheet is {} layer(s) of {:.4g} m particles, {:.4g} m thick, for "
+      "ice.thickness = {:.4g} m\n",
+      m.sheet.layers, s.ice.particle_diameter, m.modelled_thickness, s.ice.thickness);
 }
 
 }  // namespace icedem

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "icedem/build/sheet.hpp"
@@ -29,6 +30,10 @@ struct Model {
 // cannot be built (e.g. a mesh that fails to load) and a set time step above the stability limit
 // (unless allowed) throw InputError naming the key.
 Model build_model(const Scenario& s, int threads = -1);
+
+// "note: the sheet is N layer(s) of D m particles, ..." when the modelled thickness (whole layers)
+// differs from ice.thickness by more than 1 %; "" otherwise.
+std::string thickness_note(const Model& m, const Scenario& s);
 
 // The three-point bending test a scenario of kind three_point_bending describes.
 BendingSpec bending_spec(const Scenario& s, int threads = -1);

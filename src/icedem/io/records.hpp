@@ -1,0 +1,64 @@
+// The run's two record files, written and read by this one module:
+//  forces.csv: time_s, then per structure NAME_ice_load_N, NAME_Fx_N .. NAME_Fz_N,
+//              NAME_Mx_Nm .. NAME_Mz_Nm, NAME_contacts; then broken_bonds (bonds broken so far);
+//  breaks.csv: one row per bond failure: time_s, step, bond, particle_i, particle_j, mode
+//              (tension | shear), x_m, y_m, z_m (where), sigma_Pa, tau_Pa (peak stresses) and
+//              bending_sigma_Pa (the bending part of sigma).
+// Readers throw InputError naming the file and line.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "icedem/core/bonds.hpp"
+#include "icedem/core/vec3.hpp"
+
+namespace icedem {
+
+// ---- forces.csv
+
+// One structure's load at one instant.
+struct StructureLoadSample {
+  double ice_load = 0.0;  // the load against the drive direction [N]
+  Vec3 force, moment;     // [N], [N m]
+  std::size_t contacts = 0;
+};
+
+// The header line (with its newline) for structures with these names.
+std::string forces_csv_header(const std::vector<std::string>& structure_names);
+// One row (with its newline); `time_decimals` digits after the point for the time.
+std::string forces_csv_row(double time, int time_decimals,
+                           const std::vector<StructureLoadSample>& loads, std::size_t broken);
+
+// One structure's ice-load column of a forces.csv.
+struct LoadRecord {
+  std::string structure;           // the structure whose ice load it is
+  std::vector<double> time, load;  // [s], [N]
+};
+
+// Reads the `NAME_ice_load_N` column of forces.csv (the first structure's when `structure` is
+// empty).
+LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure);
+
+// ---- breaks.csv
+
+extern const char* const breaks_csv_header;  // with its newline
+// Writes breaks[from..] as rows.
+void write_break_rows(std::FILE* f, const std::vector<BondBreak>& breaks, std::size_t from);
+
+// The columns of breaks.csv that the analysis uses, one entry per break.
+struct BreakRecord {
+  std::vector<double> time, x, y;  // [s], [m]
+  std::vector<bool> tension;       // false: shear
+  std::vector<double> sigma;       // peak tensile stress [Pa]
+  std::vector<double> bending;     // its bending part [Pa]; empty when the record predates it
+  bool has_bending = false;
+  [[nodiscard]] std::size_t size() const { return time.size(); }
+};
+
+// Reads breaks.csv; an empty file is a record without breaks.
+BreakRecord read_break_record(const std::string& breaks_csv);
+
+}  // namespace icedem

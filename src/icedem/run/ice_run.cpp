@@ -1,0 +1,417 @@
+#include "icedem/run/ice_run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "icedem/core/fnv.hpp"
+#include "icedem/io/atomic_file.hpp"
+#include "icedem/io/checkpoint.hpp"
+#include "icedem/io/input_error.hpp"
+#include "icedem/io/output_folder.hpp"
+#include "icedem/version.hpp"
+
+namespace icedem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// FNV-1a of the resolved scenario without the values a resume may change (duration, threads,
+// progress interval) and without its provenance.
+std::uint64_t scenario_hash(Scenario s) {
+  s.run.duration = 1.0;
+  s.run.threads = 0;
+  s.output.progress_interval = 1.0;
+  s.source.clear();
+  s.bond.derived.reset();  // a resumed run reads the resolved file, which holds the strength itself
+  Fnv1a h;
+  h.text(resolved_toml(s, ""));
+  return h.h;
+}
+
+std::uint64_t steps_per(double interval, double dt) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+const std::set<std::string>& run_output_names() {
+  static const std::set<std::string> names{"scenario.resolved.toml",
+                                           "forces.csv",
+                                           "breaks.csv",
+                                           "summary.json",
+                                           "checkpoint.bin",
+                                           "checkpoint.bin.tmp",
+                                           "snapshots",
+                                           "snapshots.pvd",
+                                           "snapshots.pvd.tmp",
+                                           "peaks.csv",
+                                           "psd.csv",
+                                           "load.csv",
+                                           "analysis.json",
+                                           "report",
+                                           "bending.csv",
+                                           "bending.json"};
+  return names;
+}
+
+void prepare_run_folder(const fs::path& out, bool force, const Scenario& s) {
+  prepare_output_folder(out, force, run_output_names(), "a previous run's output");
+  fs::create_directories(out);
+  write_text_atomic(out / "scenario.resolved.toml", resolved_toml(s, icedem::version));
+}
+
+double ice_load(const Simulation& sim, const Model& m, std::size_t k) {
+  return 0.0 - dot(sim.structures[k].force, m.drive[k]);  // 0.0 - : no "-0" in the output
+}
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s)) return "?";
+  if (s < 90.0) return fmt::format("{:.0f} s", s);
+  if (s < 5400.0)
+    return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60.0), std::fmod(s, 60.0));
+  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600.0), std::fmod(s / 60.0, 60.0));
+}
+
+std::string progress_line(const RunProgress& p) {
+  std::string load;
+  if (p.ice_load) load = fmt::format(", ice load {:.1f} N", *p.ice_load);
+  return fmt::format("t = {:.3f} s of {:.3g} s ({:.0f} %), ETA {}{}, bonds broken {}", p.time,
+                     p.duration, 100.0 * p.fraction, duration_text(p.eta), load, p.broken);
+}
+
+// ---------------------------------------------------------------------------------------------
+// the run's state in a checkpoint
+
+std::string IceRun::State::encode() const {
+  std::string s;
+  const auto put = [&s](const auto& v) { s.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(forces_bytes);
+  put(breaks_bytes);
+  put(breaks_written);
+  put(wall_before);
+  put(scenario_hash);
+  put(static_cast<std::uint64_t>(max_load.size()));
+  for (double m : max_load) put(m);
+  put(static_cast<std::uint64_t>(snapshots.size()));
+  for (const PvdEntry& e : snapshots) {
+    put(e.time);
+    put(static_cast<std::uint64_t>(e.file.size()));
+    s.append(e.file);
+  }
+  return s;
+}
+
+IceRun::State IceRun::State::decode(const std::string& bytes, const std::string& file) {
+  State r;
+  std::size_t at = 0;
+  const auto get = [&](auto& v) {
+    if (at + sizeof v > bytes.size()) throw CheckpointError(file + ": run state is truncated");
+    std::memcpy(&v, bytes.data() + at, sizeof v);
+    at += sizeof v;
+  };
+  std::uint64_t n = 0;
+  get(r.forces_bytes);
+  get(r.breaks_bytes);
+  get(r.breaks_written);
+  get(r.wall_before);
+  get(r.scenario_hash);
+  get(n);
+  r.max_load.resize(n);
+  for (double& m : r.max_load) get(m);
+  get(n);
+  r.snapshots.resize(n);
+  for (PvdEntry& e : r.snapshots) {
+    std::uint64_t len = 0;
+    get(e.time);
+    get(len);
+    if (at + len > bytes.size()) throw CheckpointError(file + ": run state is truncated");
+    e.file.assign(bytes.data() + at, len);
+    at += len;
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// starting and resuming
+
+IceRun::IceRun(Scenario s, Model m, fs::path out, bool resumed)
+    : scenario_(std::move(s)), model_(std::move(m)), out_(std::move(out)), resumed_(resumed) {}
+
+IceRun::IceRun(IceRun&& o) noexcept
+    : scenario_(std::move(o.scenario_)),
+      model_(std::move(o.model_)),
+      out_(std::move(o.out_)),
+      resumed_(o.resumed_),
+      state_(std::move(o.state_)),
+      forces_(std::exchange(o.forces_, nullptr)),
+      breaks_(std::exchange(o.breaks_, nullptr)),
+      total_steps_(o.total_steps_),
+      start_step_(o.start_step_),
+      force_every_(o.force_every_),
+      snapshot_every_(o.snapshot_every_),
+      checkpoint_every_(o.checkpoint_every_),
+      time_decimals_(o.time_decimals_),
+      t0_(o.t0_),
+      loads_(std::move(o.loads_)) {}
+
+IceRun::~IceRun() { close_records(); }
+
+IceRun IceRun::start(Scenario s, const fs::path& out, bool force) {
+  Model m = build_model(s);  // before touching the folder: bad geometry changes nothing
+  prepare_run_folder(out, force, s);
+  IceRun run(std::move(s), std::move(m), out, false);
+  run.state_.max_load.assign(run.sim().structures.size(), 0.0);
+  run.state_.scenario_hash = scenario_hash(run.scenario_);
+  run.set_cadence();
+  run.open_records();
+  return run;
+}
+
+Scenario IceRun::resumed_scenario(const fs::path& out, const std::vector<Override>& overrides) {
+  const fs::path resolved = out / "scenario.resolved.toml";
+  if (!fs::exists(out / "checkpoint.bin") || !fs::exists(resolved)) {
+    throw InputError("", 0, "--resume",
+                     fmt::format("'{}' holds no checkpoint of a run to continue", out.string()));
+  }
+  return load_scenario(resolved.string(), overrides);
+}
+
+IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
+  Model m = build_model(s);
+  IceRun run(std::move(s), std::move(m), out, true);
+  const fs::path ckpt = out / "checkpoint.bin";
+  run.state_ = State::decode(load_checkpoint(ckpt, run.simulation()), ckpt.string());
+  if (run.state_.scenario_hash != scenario_hash(run.scenario_)) {
+    throw InputError((out / "scenario.resolved.toml").string(), 0, "",
+                     "changed since the checkpoint was written (a resume may change only "
+                     "run.duration, run.threads and output.progress_interval): start a new run "
+                     "instead");
+  }
+  const double dt = run.sim().dt();
+  if (new_duration && std::ceil(run.scenario_.run.duration / dt - 1e-9) <
+                          static_cast<double>(run.sim().step_count())) {
+    throw InputError("", 0, "--duration",
+                     fmt::format("the run is at t = {:.6g} s already: give a longer duration "
+                                 "to extend it",
+                                 run.sim().time()));
+  }
+  // a new duration is part of the scenario from now on (written once the checkpoint loaded)
+  if (new_duration) {
+    write_text_atomic(out / "scenario.resolved.toml",
+                      resolved_toml(run.scenario_, icedem::version));
+  }
+  if (run.state_.max_load.size() != run.sim().structures.size()) {
+    throw CheckpointError(ckpt.string() + ": made for another number of structures");
+  }
+  run.set_cadence();
+  run.open_records();
+  return run;
+}
+
+void IceRun::set_cadence() {
+  const double dt = sim().dt();
+  const OutputScenario& o = scenario_.output;
+  time_decimals_ = std::clamp(static_cast<int>(std::ceil(-std::log10(dt))) + 1, 6, 12);
+  total_steps_ = static_cast<std::uint64_t>(std::ceil(scenario_.run.duration / dt - 1e-9));
+  start_step_ = sim().step_count();
+  force_every_ = steps_per(o.force_interval, dt);
+  snapshot_every_ = o.snapshot_interval > 0.0 ? steps_per(o.snapshot_interval, dt) : 0;
+  checkpoint_every_ = o.checkpoint_interval > 0.0 ? steps_per(o.checkpoint_interval, dt) : 0;
+  loads_.resize(sim().structures.size());
+}
+
+// ---------------------------------------------------------------------------------------------
+// the records
+
+void IceRun::open_records() {
+  const fs::path fp = out_ / "forces.csv", bp = out_ / "breaks.csv";
+  if (snapshot_every_ > 0) fs::create_directories(out_ / "snapshots");
+  if (resumed_) {
+    for (const auto& [path, bytes] :
+         {std::pair{fp, state_.forces_bytes}, {bp, state_.breaks_bytes}}) {
+      if (!fs::exists(path) || fs::file_size(path) < bytes) {
+        throw InputError(path.string(), 0, "",
+                         fmt::format("shorter than the {} bytes it had at the checkpoint: it was "
+                                     "cut or edited, so the run cannot be continued",
+                                     bytes));
+      }
+    }
+    // drop whatever was written after the checkpoint: the resumed run writes it again
+    fs::resize_file(fp, state_.forces_bytes);
+    fs::resize_file(bp, state_.breaks_bytes);
+  }
+  forces_ = std::fopen(fp.c_str(), resumed_ ? "ab" : "wb");
+  breaks_ = std::fopen(bp.c_str(), resumed_ ? "ab" : "wb");
+  if (forces_ == nullptr || breaks_ == nullptr) {
+    close_records();
+    throw std::runtime_error(fmt::format("cannot write into '{}'", out_.string()));
+  }
+  if (!resumed_) {
+    std::vector<std::string> names;
+    for (const Structure& c : sim().structures) names.push_back(c.name);
+    std::fputs(forces_csv_header(names).c_str(), forces_);
+    std::fputs(breaks_csv_header, breaks_);
+  }
+}
+
+void IceRun::close_records() {
+  if (forces_ != nullptr) std::fclose(std::exchange(forces_, nullptr));
+  if (breaks_ != nullptr) std::fclose(std::exchange(breaks_, nullptr));
+}
+
+void IceRun::write_forces_row() {
+  for (std::size_t k = 0; k < loads_.size(); ++k) {
+    const Structure& c = sim().structures[k];
+    loads_[k] = {ice_load(k), c.force, c.moment, c.contacts};
+  }
+  std::fputs(forces_csv_row(sim().time(), time_decimals_, loads_, sim().breaks.size()).c_str(),
+             forces_);
+}
+
+void IceRun::write_new_breaks() {
+  write_break_rows(breaks_, sim().breaks, state_.breaks_written);
+  state_.breaks_written = sim().breaks.size();
+}
+
+void IceRun::write_snapshot() {
+  const std::string name = fmt::format("snapshots/snapshot_{:06d}.vtp", state_.snapshots.size());
+  write_vtp(out_ / name, sim());
+  state_.snapshots.push_back({sim().time(), name});
+  write_pvd(out_ / "snapshots.pvd", state_.snapshots);
+}
+
+void IceRun::checkpoint() {
+  // the CSV files reach the disk before the checkpoint that records their lengths
+  std::fflush(forces_);
+  std::fflush(breaks_);
+  ::fsync(fileno(forces_));
+  ::fsync(fileno(breaks_));
+  state_.forces_bytes = static_cast<std::uint64_t>(std::ftell(forces_));
+  state_.breaks_bytes = static_cast<std::uint64_t>(std::ftell(breaks_));
+  State saved = state_;
+  saved.wall_before += seconds_since(t0_);
+  save_checkpoint(out_ / "checkpoint.bin", sim(), saved.encode());
+}
+
+void IceRun::write_summary(const std::string& status, const std::string& message) {
+  const double wall = state_.wall_before + seconds_since(t0_);
+  nlohmann::json j;
+  j["icedem_version"] = icedem::version;
+  j["scenario"] = "scenario.resolved.toml";
+  j["title"] = scenario_.title;
+  j["seed"] = scenario_.run.seed;
+  j["status"] = status;
+  if (!message.empty()) j["message"] = message;
+  j["particles"] = sim().particles.size();
+  j["layers"] = model_.sheet.layers;
+  j["modelled_thickness_m"] = model_.modelled_thickness;
+  j["bonds"] = sim().bonds.size();
+  j["broken_bonds"] = sim().breaks.size();
+  std::size_t tension = 0;
+  for (const BondBreak& b : sim().breaks) tension += b.mode == BreakMode::tension ? 1 : 0;
+  j["broken_in_tension"] = tension;
+  j["broken_in_shear"] = sim().breaks.size() - tension;
+  j["steps"] = sim().step_count();
+  j["time_step_s"] = sim().dt();
+  j["simulated_time_s"] = sim().time();
+  j["wall_time_s"] = wall;
+  j["threads"] = scenario_.run.threads > 0 ? scenario_.run.threads : omp_get_max_threads();
+  j["particle_steps_per_s"] =
+      wall > 0.0 ? static_cast<double>(sim().particles.size() * sim().step_count()) / wall : 0.0;
+  nlohmann::json structures = nlohmann::json::array();
+  for (std::size_t k = 0; k < sim().structures.size(); ++k) {
+    const Vec3& d = model_.drive[k];
+    structures.push_back({{"name", sim().structures[k].name},
+                          {"max_ice_load_N", state_.max_load[k]},
+                          {"drive_direction", {d.x, d.y, d.z}}});
+  }
+  j["structures"] = structures;
+  // the largest ice load of any step; the analysis adds max_force_N, that of the sampled record
+  if (!sim().structures.empty()) j["max_ice_load_every_step_N"] = state_.max_load[0];
+  write_text_atomic(out_ / "summary.json", j.dump(2) + "\n");
+}
+
+RunProgress IceRun::progress_now(bool last) const {
+  RunProgress p;
+  const double done = static_cast<double>(sim().step_count() - start_step_);
+  const double left = static_cast<double>(total_steps_ - sim().step_count());
+  p.time = sim().time();
+  p.duration = scenario_.run.duration;
+  p.fraction = static_cast<double>(sim().step_count()) / static_cast<double>(total_steps_);
+  p.eta = done > 0.0 ? seconds_since(t0_) / done * left : NAN;
+  if (!sim().structures.empty()) p.ice_load = ice_load(0);
+  p.broken = sim().breaks.size();
+  p.last = last;
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// the loop
+
+RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
+  if (forces_ == nullptr) throw std::logic_error("IceRun::run: the run has ended");
+  t0_ = std::chrono::steady_clock::now();
+  auto last_progress = t0_;
+  if (!resumed_) {
+    write_forces_row();
+    if (snapshot_every_ > 0) write_snapshot();
+  }
+  const double progress_every = scenario_.output.progress_interval;
+  try {
+    while (sim().step_count() < total_steps_) {
+      simulation().step();
+      const std::uint64_t step = sim().step_count();
+      for (std::size_t k = 0; k < state_.max_load.size(); ++k) {
+        state_.max_load[k] = std::max(state_.max_load[k], ice_load(k));
+      }
+      if (sim().breaks.size() > state_.breaks_written) write_new_breaks();
+      if (step % force_every_ == 0 || step == total_steps_) write_forces_row();
+      if (snapshot_every_ > 0 && (step % snapshot_every_ == 0 || step == total_steps_)) {
+        write_snapshot();
+      }
+      if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) checkpoint();
+      if (const int sig = stop ? stop() : 0; sig != 0) {
+        checkpoint();
+        std::fflush(forces_);
+        close_records();
+        RunOutcome out{RunStatus::interrupted, sig,
+                       fmt::format("stopped by signal {} at t = {:.4f} s (step {}); continue "
+                                   "with: icedem run --resume --out {}",
+                                   sig, sim().time(), step, out_.string())};
+        write_summary("interrupted", out.message);
+        return out;
+      }
+      if (progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
+          progress(progress_now(false));
+          last_progress = now;
+        }
+      }
+    }
+  } catch (const NonFiniteState& e) {
+    // keep everything written so far and the last checkpoint (the state now is not finite)
+    std::fflush(forces_);
+    close_records();
+    write_summary("failed", e.what());
+    return {RunStatus::failed, 0, e.what()};
+  }
+  if (progress) progress(progress_now(true));
+  checkpoint();  // lets a later resume with a longer duration extend the run
+  close_records();
+  write_summary("completed", "");
+  return {};
+}
+
+}  // namespace icedem

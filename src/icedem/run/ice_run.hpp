@@ -1,0 +1,139 @@
+// The ice-structure run as a library: a scenario from its model to its results folder. The run
+// owns its output cadence (forces.csv every output.force_interval, breaks.csv as bonds break,
+// VTK snapshots, checkpoints), the rule for resuming from a checkpoint with output identical to
+// an uninterrupted run, the definition of the ice load and its running maximum, and summary.json.
+// A command (or a script) chooses what to print: the run reports progress through a callback
+// and stops when asked to (a signal handler's flag, a Ctrl-C in Python).
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "icedem/io/records.hpp"
+#include "icedem/io/vtk.hpp"
+#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/scenario.hpp"
+
+namespace icedem {
+
+// The files and folders a run writes into its output folder (and --force may replace), for either
+// kind of scenario.
+const std::set<std::string>& run_output_names();
+
+// Makes `out` ready for a new run of `s` (prepare_output_folder with run_output_names) and writes
+// scenario.resolved.toml into it.
+void prepare_run_folder(const std::filesystem::path& out, bool force, const Scenario& s);
+
+// The ice load on structure k: the force on it against its drive direction (its motion relative
+// to the ice), -F . drive [N].
+double ice_load(const Simulation& sim, const Model& m, std::size_t k);
+
+// Where a run stands, for a progress line.
+struct RunProgress {
+  double time = 0.0;               // simulated [s]
+  double duration = 0.0;           // run.duration [s]
+  double fraction = 0.0;           // of the steps [-]
+  double eta = NAN;                // wall-clock time left [s]; NaN when not known yet
+  std::optional<double> ice_load;  // on the first structure [N]
+  std::size_t broken = 0;          // bonds broken so far
+  bool last = false;               // the run's final report
+};
+std::string progress_line(const RunProgress& p);
+std::string duration_text(double seconds);  // "42 s", "3 min 05 s", "2 h 10 min"
+
+enum class RunStatus : std::uint8_t { completed, interrupted, failed };
+
+struct RunOutcome {
+  RunStatus status = RunStatus::completed;
+  int signal = 0;       // what stopped an interrupted run
+  std::string message;  // why it stopped (also in summary.json)
+};
+
+class IceRun {
+ public:
+  using Progress = std::function<void(const RunProgress&)>;
+  using StopCheck = std::function<int()>;  // nonzero (e.g. the signal number): stop now
+
+  // A new run of an ice_structure scenario into `out`: the model is built before the folder is
+  // touched (bad geometry changes nothing), then the folder is prepared (see prepare_run_folder).
+  // Throws InputError.
+  static IceRun start(Scenario s, const std::filesystem::path& out, bool force);
+
+  // The scenario of the run in `out`, to be resumed: its scenario.resolved.toml with `overrides`
+  // (run.duration, run.threads). Throws InputError when `out` holds no checkpoint of a run.
+  static Scenario resumed_scenario(const std::filesystem::path& out,
+                                   const std::vector<Override>& overrides);
+  // Continues the run in `out` from its checkpoint with the scenario from resumed_scenario;
+  // `new_duration`: run.duration was changed (the run is extended). Throws InputError or
+  // CheckpointError when the checkpoint or the records do not fit the scenario.
+  static IceRun resume(Scenario s, const std::filesystem::path& out, bool new_duration);
+
+  IceRun(IceRun&&) noexcept;
+  IceRun& operator=(IceRun&&) = delete;
+  IceRun(const IceRun&) = delete;
+  ~IceRun();
+
+  // Steps to run.duration. `progress` (may be empty) is called every output.progress_interval
+  // of wall-clock time and once at the end; `stop` (may be empty) is asked after every step.
+  // Interrupted: a checkpoint is written to resume from. Failed (a non-finite state): the
+  // records so far and the last checkpoint are kept.
+  RunOutcome run(const Progress& progress = {}, const StopCheck& stop = {});
+
+  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  [[nodiscard]] const Model& model() const { return model_; }
+  [[nodiscard]] const Simulation& sim() const { return *model_.sim; }
+  [[nodiscard]] const std::filesystem::path& folder() const { return out_; }
+  [[nodiscard]] bool resumed() const { return resumed_; }
+  [[nodiscard]] std::uint64_t total_steps() const { return total_steps_; }
+  [[nodiscard]] double ice_load(std::size_t k) const { return icedem::ice_load(sim(), model_, k); }
+  // the largest ice load of any step so far, per structure [N]
+  [[nodiscard]] const std::vector<double>& max_load() const { return state_.max_load; }
+
+  // The run's own state, saved in every checkpoint beside the simulation's.
+  struct State {
+    std::uint64_t forces_bytes = 0, breaks_bytes = 0;  // lengths of the CSV files
+    std::uint64_t breaks_written = 0;
+    double wall_before = 0.0;         // wall-clock time of the earlier legs of the run [s]
+    std::uint64_t scenario_hash = 0;  // of the resolved scenario, less what a resume may change
+    std::vector<double> max_load;     // per structure [N]
+    std::vector<PvdEntry> snapshots;
+    [[nodiscard]] std::string encode() const;
+    static State decode(const std::string& bytes, const std::string& file);
+  };
+
+ private:
+  IceRun(Scenario s, Model m, std::filesystem::path out, bool resumed);
+  Simulation& simulation() { return *model_.sim; }
+  void set_cadence();
+  void open_records();
+  void close_records();
+  void write_forces_row();
+  void write_new_breaks();
+  void write_snapshot();
+  void checkpoint();
+  void write_summary(const std::string& status, const std::string& message);
+  [[nodiscard]] RunProgress progress_now(bool last) const;
+
+  Scenario scenario_;
+  Model model_;
+  std::filesystem::path out_;
+  bool resumed_ = false;
+  State state_;
+  std::FILE* forces_ = nullptr;
+  std::FILE* breaks_ = nullptr;
+  std::uint64_t total_steps_ = 0, start_step_ = 0;
+  std::uint64_t force_every_ = 1, snapshot_every_ = 0, checkpoint_every_ = 0;
+  int time_decimals_ = 6;  // enough to tell consecutive steps apart
+  std::chrono::steady_clock::time_point t0_;
+  std::vector<StructureLoadSample> loads_;  // the row being written (reused)
+};
+
+}  // namespace icedem
