@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -61,7 +62,11 @@ TEST(TimeStep, DampedImpactsAtTheAutomaticStepNeverGainEnergy) {
     sim->particles.v[0] = {1.0, 0.0, 0.0};
     sim->prepare();
     const TimeStepEstimate est = auto_time_step(*sim);
-    EXPECT_DOUBLE_EQ(sim->dt(), est.dt);
+    // the shortest contact in closed form, pi sqrt(m_eff / Kn) with m_eff = m / 2, and the rule
+    // dt = min(safety x critical, contact time / 10) with the default safety 0.5
+    const double contact_time = std::numbers::pi * std::sqrt(0.5 * sim->particles.m[0] / 2.5e6);
+    EXPECT_NEAR(est.contact_time, contact_time, 1e-12 * contact_time);
+    EXPECT_DOUBLE_EQ(sim->dt(), std::min(0.5 * est.critical, contact_time / 10.0));
     EXPECT_LE(est.dt, est.contact_time / 10.0);
     for (int s = 0; s < 40000; ++s) sim->step();
     const double rebound = sim->particles.v[1].x - sim->particles.v[0].x;  // approach was 1 m/s
@@ -92,19 +97,34 @@ TEST(TimeStep, DescribesTheLimit) {
 }
 
 TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {
+  // two spheres far apart: the NaN stays in the particle it was put in
+  auto apart = two_spheres(no_gravity(), 0.2, false);
+  apart->prepare();
+  for (int s = 0; s < 10; ++s) apart->step();
+  apart->particles.v[1].y = std::numeric_limits<double>::quiet_NaN();  // as a blow-up leaves it
+  try {
+    apart->step();
+    FAIL() << "the run should have stopped";
+  } catch (const NonFiniteState& e) {
+    EXPECT_EQ(e.step(), 11u);
+    EXPECT_EQ(e.particle(), 1u);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("step 11"), std::string::npos) << what;
+    EXPECT_NE(what.find("particle 1 (1 particle(s) in all)"), std::string::npos) << what;
+    EXPECT_NE(what.find("try"), std::string::npos) << what;  // suggests a time step
+  }
+  // joined by a bond, which carries the NaN to particle 0: the first one by index is named
   auto sim = touching_bonded_pair();
   sim->prepare();
   for (int s = 0; s < 10; ++s) sim->step();
-  sim->particles.v[1].y = std::numeric_limits<double>::quiet_NaN();  // as a blow-up leaves it
+  sim->particles.v[1].y = std::numeric_limits<double>::quiet_NaN();
   try {
     sim->step();
     FAIL() << "the run should have stopped";
   } catch (const NonFiniteState& e) {
     EXPECT_EQ(e.step(), 11u);
-    EXPECT_LE(e.particle(), 1u);  // the bond has carried the NaN to particle 0 as well
+    EXPECT_EQ(e.particle(), 0u);
     const std::string what = e.what();
-    EXPECT_NE(what.find("step 11"), std::string::npos) << what;
-    EXPECT_NE(what.find("particle " + std::to_string(e.particle())), std::string::npos) << what;
-    EXPECT_NE(what.find("try"), std::string::npos) << what;  // suggests a time step
+    EXPECT_NE(what.find("particle 0 (2 particle(s) in all)"), std::string::npos) << what;
   }
 }

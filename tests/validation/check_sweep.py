@@ -1,6 +1,6 @@
 """The default `icedem calibrate sweep` against the fit built into icedem
 (data/calibration/fit.json): the same inputs must give the same fit, and every test must have
-broken its beam. usage: check_sweep.py SWEEP_DIR BUILT_IN_FIT"""
+broken its beam. usage: check_sweep.py SWEEP_DIR BUILT_IN_FIT; exits 0 when it does, 1 otherwise"""
 import csv
 import json
 import sys
@@ -26,3 +26,4 @@ if unbroken:
 wall = json.load(open(f"{sweep}/sweep.json", encoding="utf-8"))["wall_time_s"]
 print(f"{len(rows)} tests in {wall:.0f} s")
 print("PASS" if ok else "FAIL")
+sys.exit(0 if ok else 1)
