@@ -59,6 +59,10 @@ add_library(icedem_core STATIC
   src/icedem/io/checkpoint.cpp
   src/icedem/scenario/scenario.cpp
   src/icedem/scenario/resolved.cpp
+  src/icedem/scenario/schema.cpp
+  src/icedem/scenario/schema_run.cpp
+  src/icedem/scenario/schema_io.cpp
+  src/icedem/scenario/schema_markdown.cpp
   src/icedem/scenario/build.cpp
   src/icedem/analysis/peaks.cpp
   src/icedem/analysis/psd.cpp

@@ -376,6 +376,7 @@ class Reader {
 constexpr Range closed(double lo, double hi) { return {Range::closed, lo, hi}; }
 constexpr Range open_closed(double lo, double hi) { return {Range::open_closed, lo, hi}; }
 constexpr Range half_open(double lo, double hi) { return {Range::half_open, lo, hi}; }
+constexpr Range open_open(double lo, double hi) { return {Range::open_open, lo, hi}; }
 
 inline const std::vector<std::pair<std::string, Packing>> packing_names{
     {"square", Packing::square}, {"hexagonal", Packing::hexagonal}};

@@ -1,21 +1,37 @@
-// The resolved scenario: every value a run used, written as TOML that reads back to itself.
+// The resolved scenario: every value a run used, written as TOML that reads back to itself, by
+// iterating the schema.
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
-#include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 #include "icedem/scenario/reader.hpp"
 #include "icedem/scenario/scenario.hpp"
+#include "icedem/scenario/schema.hpp"
 
 namespace icedem {
 
-using namespace scenario_detail;  // NOLINT: the names of the enumerations
+using namespace scenario_detail;  // NOLINT: the schema
+
+namespace {
+
+void insert(toml::table& t, const std::string& key, const Value& v) {
+  std::visit(
+      [&](const auto& x) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, Vec3>) {
+          t.insert(key, toml::array{x.x, x.y, x.z});
+        } else {
+          t.insert(key, x);
+        }
+      },
+      v);
+}
+
+}  // namespace
 
 std::string resolved_toml(const Scenario& s, const std::string& version) {
-  const auto v3 = [](const Vec3& v) { return toml::array{v.x, v.y, v.z}; };
   toml::table root;
-  if (!s.title.empty()) root.insert("title", s.title);
   toml::table provenance{{"icedem_version", version},
                          {"scenario", s.source},
                          {"seed", static_cast<std::int64_t>(s.run.seed)}};
@@ -28,79 +44,30 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
                                   d.reference_bond_strength, d.fit));
   }
   root.insert("provenance", std::move(provenance));
-  const bool bending = s.kind == ScenarioKind::three_point_bending;
-  if (bending) root.insert("kind", name_of(s.kind, scenario_kind_names));
-  root.insert("ice", toml::table{{"length", s.ice.length},
-                                 {"width", s.ice.width},
-                                 {"thickness", s.ice.thickness},
-                                 {"particle_diameter", s.ice.particle_diameter},
-                                 {"density", s.ice.density},
-                                 {"packing", name_of(s.ice.packing, packing_names)},
-                                 {"size_dispersion", s.ice.size_dispersion},
-                                 {"position_jitter", s.ice.position_jitter}});
-  root.insert("bond", toml::table{{"tensile_strength", s.bond.tensile_strength},
-                                  {"shear_strength", s.bond.shear_strength},
-                                  {"normal_stiffness", s.bond.normal_stiffness},
-                                  {"shear_stiffness", s.bond.shear_stiffness},
-                                  {"radius_multiplier", s.bond.radius_multiplier},
-                                  {"damping_ratio", s.bond.damping_ratio},
-                                  {"gap_tolerance", s.bond.gap_tolerance}});
-  const auto contact = [](const ContactScenario& c) {
-    return toml::table{{"normal_stiffness", c.normal_stiffness},
-                       {"shear_stiffness", c.shear_stiffness},
-                       {"friction", c.friction},
-                       {"restitution", c.restitution}};
-  };
-  root.insert("contact", contact(s.contact));
-  root.insert("wall_contact", contact(s.wall_contact));
-  if (bending) {
-    root.insert("bending", toml::table{{"span", s.bending.span},
-                                       {"support_diameter", s.bending.support_diameter},
-                                       {"platen_diameter", s.bending.platen_diameter},
-                                       {"quasi_static_periods", s.bending.quasi_static_periods},
-                                       {"stop_fraction", s.bending.stop_fraction},
-                                       {"max_deflection", s.bending.max_deflection}});
-    toml::table& b = *root["bending"].as_table();
-    if (s.bending.platen_speed > 0.0) {
-      b.insert("platen_speed", s.bending.platen_speed);
-    } else {
-      b.insert("platen_speed", "auto");
+  // the schema's keys, each section's sorted by name (a toml::table is): the members are only
+  // read through the slots
+  Target target{const_cast<Scenario*>(&s)};  // NOLINT: read only
+  for (const Key& k : schema()) {
+    if (is_structure_key(k)) continue;
+    const std::optional<Value> v = resolved_value(target, k, s.kind);
+    if (!v) continue;
+    const std::string_view section = section_of(k);
+    if (section.empty()) {
+      insert(root, k.name, *v);
+      continue;
     }
+    auto [it, added] = root.insert(section, toml::table{});
+    insert(*it->second.as_table(), k.name.substr(section.size() + 1), *v);
   }
-  if (!bending)
-    root.insert("water", toml::table{{"enabled", s.water.enabled},
-                                     {"density", s.water.density},
-                                     {"level", s.water.level},
-                                     {"drag", s.water.drag},
-                                     {"rotational_drag", s.water.rotational_drag},
-                                     {"added_mass", s.water.added_mass},
-                                     {"current", v3(s.water.current)}});
   toml::table structures;
   for (const StructureScenario& st : s.structures) {
-    toml::table t{{"kind", name_of(st.kind, kind_names)},
-                  {"name", st.name},
-                  {"position", v3(st.position)},
-                  {"velocity", st.velocity},
-                  {"direction", v3(st.direction)}};
-    switch (st.kind) {
-      case StructureKind::cone:
-        t.insert("waterline_diameter", st.waterline_diameter);
-        t.insert("cone_angle_deg", st.cone_angle_deg);
-        t.insert("top_diameter", st.top_diameter);
-        t.insert("height", st.height);
-        break;
-      case StructureKind::cylinder:
-        t.insert("diameter", st.diameter);
-        t.insert("bottom_elevation", st.bottom_elevation);
-        t.insert("top_elevation", st.top_elevation);
-        break;
-      case StructureKind::plane:
-        t.insert("normal", v3(st.normal));
-        break;
-      case StructureKind::mesh:
-        t.insert("file", std::filesystem::absolute(st.file).lexically_normal().string());
-        t.insert("scale", st.scale);
-        break;
+    target.st = const_cast<StructureScenario*>(&st);  // NOLINT: read only
+    toml::table t;
+    for (const Key& k : schema()) {
+      if (!is_structure_key(k) || (k.structure_kinds & bit(st.kind)) == 0) continue;
+      if (const std::optional<Value> v = resolved_value(target, k, s.kind)) {
+        insert(t, k.name.substr(std::string_view("structure.").size()), *v);
+      }
     }
     if (st.key_prefix == "structure") {
       structures = std::move(t);
@@ -109,43 +76,6 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
     }
   }
   if (!s.structures.empty()) root.insert("structure", std::move(structures));
-  const auto edge = [](EdgeBoundary e) { return name_of(e, edge_names); };
-  if (!bending)
-    root.insert("boundary", toml::table{{"x_min", edge(s.boundary.x_min)},
-                                        {"x_max", edge(s.boundary.x_max)},
-                                        {"y_min", edge(s.boundary.y_min)},
-                                        {"y_max", edge(s.boundary.y_max)},
-                                        {"push_velocity", s.boundary.push_velocity}});
-  toml::table run{{"duration", s.run.duration},
-                  {"time_step_safety", s.run.time_step_safety},
-                  {"seed", static_cast<std::int64_t>(s.run.seed)},
-                  {"threads", s.run.threads},
-                  {"gravity", s.run.gravity},
-                  {"allow_unstable_time_step", s.run.allow_unstable_time_step}};
-  if (s.run.time_step > 0.0) {
-    run.insert("time_step", s.run.time_step);
-  } else {
-    run.insert("time_step", "auto");
-  }
-  root.insert("run", std::move(run));
-  root.insert("output", toml::table{{"force_interval", s.output.force_interval},
-                                    {"snapshot_interval", s.output.snapshot_interval},
-                                    {"checkpoint_interval", s.output.checkpoint_interval},
-                                    {"progress_interval", s.output.progress_interval}});
-  if (bending) root["output"].as_table()->erase("checkpoint_interval");
-  toml::table analysis{{"structure", s.analysis.structure},
-                       {"start_time", s.analysis.start_time},
-                       {"lowpass_frequency", s.analysis.lowpass_frequency},
-                       {"rayleigh_fraction", s.analysis.rayleigh_fraction},
-                       {"floor_fraction", s.analysis.floor_fraction},
-                       {"psd_segment", s.analysis.psd_segment},
-                       {"elastic_modulus", s.analysis.elastic_modulus},
-                       {"poisson_ratio", s.analysis.poisson_ratio},
-                       {"reference", s.analysis.reference}};
-  if (s.analysis.flexural_strength) {
-    analysis.insert("flexural_strength", *s.analysis.flexural_strength);
-  }
-  if (!bending) root.insert("analysis", std::move(analysis));
   std::ostringstream out;
   out << "# Resolved scenario: every value this run used, in SI units (m, s, kg, N, Pa).\n"
       << "# Written by icedem " << version << "; `icedem run` reads it back unchanged.\n";

@@ -15,6 +15,7 @@
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/scenario/reader.hpp"
+#include "icedem/scenario/schema.hpp"
 
 namespace icedem {
 
@@ -46,15 +47,11 @@ std::string beside_scenario(const Reader& r, const std::string& file) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// sections
+// checks across keys: each runs right after its key is read (schema order), so that the first
+// error reported is the one reported before the table existed
 
-// A bending specimen's length defaults to span + thickness (set by read_bending).
-void read_ice(Reader& r, IceScenario& ice, bool bending) {
-  ice.length = r.number("ice.length", Dim::length, bending ? std::optional(0.0) : std::nullopt,
-                        bending ? non_negative : positive);
-  ice.width = r.number("ice.width", Dim::length, std::nullopt, positive);
-  ice.thickness = r.number("ice.thickness", Dim::length, std::nullopt, positive);
-  ice.particle_diameter = r.number("ice.particle_diameter", Dim::length, std::nullopt, positive);
+void check_particle_diameter(Reader& r, Target& t) {
+  const IceScenario& ice = t.s->ice;
   if (ice.particle_diameter > ice.thickness * 1.5) {
     throw r.error("ice.particle_diameter",
                   fmt::format("{} m is larger than 1.5 x the ice thickness {} m: one layer of "
@@ -77,54 +74,28 @@ void read_ice(Reader& r, IceScenario& ice, bool bending) {
                               "this version can run: use a larger diameter or a smaller sheet",
                               particles, max_particles));
   }
-  ice.density = r.number("ice.density", Dim::density, 920.0, positive);
-  ice.packing = r.choice("ice.packing", Packing::square, packing_names);
-  ice.size_dispersion = r.number("ice.size_dispersion", Dim::none, 0.0, half_open(0.0, 0.5));
-  ice.position_jitter = r.number("ice.position_jitter", Dim::none, 0.0, half_open(0.0, 0.25));
-  if (!bending) {
-    ice.flexural_strength = r.optional_number("ice.flexural_strength", Dim::pressure, positive);
-    ice.calibration = r.string("ice.calibration", "");
-    if (!ice.calibration.empty() && !ice.flexural_strength) {
-      throw r.error("ice.calibration",
-                    "a calibration fit is used only to derive the bond strength from "
-                    "ice.flexural_strength, which is not given");
-    }
-    if (!ice.calibration.empty()) ice.calibration = beside_scenario(r, ice.calibration);
-  }
 }
 
-void read_bending(Reader& r, Scenario& s) {
-  BendingScenario& b = s.bending;
-  const double h = s.ice.thickness;
-  b.span = r.number("bending.span", Dim::length, 6.0 * h, positive);
-  if (s.ice.length == 0.0) s.ice.length = b.span + h;
-  if (!(b.span + s.ice.particle_diameter <= s.ice.length * (1.0 + 1e-12))) {
+void check_calibration(Reader& r, Target& t) {
+  IceScenario& ice = t.s->ice;
+  if (!ice.calibration.empty() && !ice.flexural_strength) {
+    throw r.error("ice.calibration",
+                  "a calibration fit is used only to derive the bond strength from "
+                  "ice.flexural_strength, which is not given");
+  }
+  if (!ice.calibration.empty()) ice.calibration = beside_scenario(r, ice.calibration);
+}
+
+// A bending specimen's length defaults to span + thickness.
+void check_span(Reader& r, Target& t) {
+  Scenario& s = *t.s;
+  const double span = s.bending.span;
+  if (s.ice.length == 0.0) s.ice.length = span + s.ice.thickness;
+  if (!(span + s.ice.particle_diameter <= s.ice.length * (1.0 + 1e-12))) {
     throw r.error("bending.span", fmt::format("{} m leaves no particle over the supports of a "
                                               "{} m specimen (ice.length)",
-                                              b.span, s.ice.length));
+                                              span, s.ice.length));
   }
-  b.support_diameter = r.number("bending.support_diameter", Dim::length, h, positive);
-  b.platen_diameter = r.number("bending.platen_diameter", Dim::length, h, positive);
-  r.known().insert("bending.platen_speed");
-  if (const toml::node* n = r.find("bending.platen_speed");
-      n != nullptr && n->value_exact<std::string>() && *n->value_exact<std::string>() == "auto") {
-    b.platen_speed = 0.0;
-  } else if (n != nullptr) {
-    b.platen_speed = r.number("bending.platen_speed", Dim::velocity, std::nullopt, positive);
-  }
-  b.quasi_static_periods =
-      r.number("bending.quasi_static_periods", Dim::none, 20.0, closed(1.0, 1e4));
-  b.stop_fraction = r.number("bending.stop_fraction", Dim::none, 0.3, {Range::open_open, 0.0, 1.0});
-  b.max_deflection = r.number("bending.max_deflection", Dim::length, 0.0, non_negative);
-}
-
-void read_contact(Reader& r, const std::string& s, ContactScenario& c, const ContactScenario& def) {
-  c.normal_stiffness =
-      r.number(s + ".normal_stiffness", Dim::stiffness, def.normal_stiffness, positive);
-  c.shear_stiffness =
-      r.number(s + ".shear_stiffness", Dim::stiffness, def.shear_stiffness, non_negative);
-  c.friction = r.number(s + ".friction", Dim::none, def.friction, closed(0.0, 10.0));
-  c.restitution = r.number(s + ".restitution", Dim::none, def.restitution, open_closed(0.0, 1.0));
 }
 
 // Eq. 6 of the paper with the tool's own fit (or the one in ice.calibration): the bond strength
@@ -176,137 +147,174 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   return d;
 }
 
-void read_bond(Reader& r, const Scenario& s, BondScenario& b) {
-  std::optional<double> strength = r.optional_number("bond.strength", Dim::pressure, positive);
+// bond.strength, or the strength derived from ice.flexural_strength, or both strengths.
+void check_bond_strength(Reader& r, Target& t) {
+  Scenario& s = *t.s;
   if (s.ice.flexural_strength) {
     double derived = 0.0;
-    b.derived = derive_bond_strength(r, s, derived);
-    strength = derived;
+    s.bond.derived = derive_bond_strength(r, s, derived);
+    t.bond_strength = derived;
   }
-  if (!strength && !(r.has("bond.tensile_strength") && r.has("bond.shear_strength"))) {
+  if (!t.bond_strength && !(r.has("bond.tensile_strength") && r.has("bond.shear_strength"))) {
     throw r.error("bond.strength", "missing required value (a stress in Pa, kPa, MPa, GPa)");
   }
-  b.tensile_strength = r.number("bond.tensile_strength", Dim::pressure, strength, positive);
-  b.shear_strength = r.number("bond.shear_strength", Dim::pressure, strength, positive);
-  b.normal_stiffness =
-      r.number("bond.normal_stiffness", Dim::stiffness, s.contact.normal_stiffness, positive);
-  b.shear_stiffness =
-      r.number("bond.shear_stiffness", Dim::stiffness, s.contact.shear_stiffness, non_negative);
-  b.radius_multiplier = r.number("bond.radius_multiplier", Dim::none, 1.0, open_closed(0.0, 1.0));
-  b.damping_ratio = r.number("bond.damping_ratio", Dim::none, 0.2, closed(0.0, 1.0));
-  b.gap_tolerance = r.number("bond.gap_tolerance", Dim::length, 1e-6 * s.ice.particle_diameter,
-                             closed(0.0, 0.5 * s.ice.particle_diameter));
 }
 
-void read_water(Reader& r, WaterScenario& w) {
-  w.enabled = r.boolean("water.enabled", true);
-  w.density = r.number("water.density", Dim::density, 1000.0, positive);
-  w.level = r.number("water.level", Dim::length, 0.0);
-  w.drag = r.number("water.drag", Dim::none, 0.4, non_negative);
-  w.rotational_drag = r.number("water.rotational_drag", Dim::none, 0.01, non_negative);
-  w.added_mass = r.number("water.added_mass", Dim::none, 0.0, closed(0.0, 10.0));
-  w.current = r.vector3("water.current", Dim::velocity, Vec3{});
+void check_structure_name(Reader& r, Target& t) {
+  if (!valid_name(t.st->name)) {
+    throw r.error(t.prefix + ".name", fmt::format("'{}': a structure name is 1 to 64 letters, "
+                                                  "digits, '_' or '-'",
+                                                  t.st->name));
+  }
 }
 
-void read_structure(Reader& r, const Scenario& s, const std::string& p, const std::string& name,
+void check_direction(Reader& r, Target& t) {
+  if (!(norm(t.st->direction) > 0.0)) {
+    throw r.error(t.prefix + ".direction", "must not be the zero vector");
+  }
+  t.st->direction = unit(t.st->direction);
+}
+
+void check_top_diameter(Reader& r, Target& t) {
+  const StructureScenario& st = *t.st;
+  if (!(st.top_diameter < st.waterline_diameter)) {
+    throw r.error(t.prefix + ".top_diameter",
+                  fmt::format("{} m must be smaller than the waterline diameter {} m",
+                              st.top_diameter, st.waterline_diameter));
+  }
+}
+
+void check_top_elevation(Reader& r, Target& t) {
+  if (!(t.st->top_elevation > t.st->bottom_elevation)) {
+    throw r.error(t.prefix + ".top_elevation", "must lie above bottom_elevation");
+  }
+}
+
+void check_normal(Reader& r, Target& t) {
+  if (!(norm(t.st->normal) > 0.0))
+    throw r.error(t.prefix + ".normal", "must not be the zero vector");
+  t.st->normal = unit(t.st->normal);
+}
+
+// The last key of a structure: a cone must reach the water surface, a mesh file must exist.
+void check_position(Reader& r, Target& t) {
+  StructureScenario& st = *t.st;
+  const std::string& p = t.prefix;
+  const double level = t.s->water.level;
+  if (st.kind == StructureKind::cone) {
+    const double tan_a = std::tan(st.cone_angle_deg * std::acos(-1.0) / 180.0);
+    const double rise = 0.5 * (st.waterline_diameter - st.top_diameter) * tan_a;
+    // the waterline diameter is at the local height 0, i.e. at position.z
+    const double top = st.position.z + rise, bottom = top - st.height;
+    if (!(bottom <= level && top >= level)) {
+      throw r.error(top < level || !r.has(p + ".position") ? p + ".height" : p + ".position",
+                    fmt::format("the cone does not reach the water surface: it spans z = {:.4g} "
+                                "to {:.4g} m and the water level is {:.4g} m",
+                                bottom, top, level));
+    }
+  } else if (st.kind == StructureKind::mesh) {
+    st.file = beside_scenario(r, st.file);
+    if (!std::filesystem::exists(st.file)) {
+      throw r.error(p + ".file", fmt::format("mesh file '{}' does not exist", st.file));
+    }
+  }
+}
+
+void check_analysis_structure(Reader& r, Target& t) {
+  const Scenario& s = *t.s;
+  const std::string& name = s.analysis.structure;
+  if (!name.empty() && std::none_of(s.structures.begin(), s.structures.end(),
+                                    [&](const StructureScenario& st) { return st.name == name; })) {
+    throw r.error("analysis.structure", fmt::format("no structure is named '{}'", name));
+  }
+}
+
+void check_reference(Reader& r, Target& t) {
+  std::string& reference = t.s->analysis.reference;
+  if (reference.empty()) return;
+  if (!std::filesystem::path(reference).is_absolute()) {
+    const auto base = std::filesystem::path(r.file()).parent_path();
+    reference = std::filesystem::absolute(base / reference).lexically_normal().string();
+  }
+  if (!std::filesystem::exists(reference)) {
+    throw r.error("analysis.reference",
+                  fmt::format("reference file '{}' does not exist", reference));
+  }
+}
+
+using Check = void (*)(Reader&, Target&);
+const std::map<std::string_view, Check> checks{
+    {"ice.particle_diameter", check_particle_diameter},
+    {"ice.calibration", check_calibration},
+    {"bending.span", check_span},
+    {"bond.strength", check_bond_strength},
+    {"structure.name", check_structure_name},
+    {"structure.direction", check_direction},
+    {"structure.top_diameter", check_top_diameter},
+    {"structure.top_elevation", check_top_elevation},
+    {"structure.normal", check_normal},
+    {"structure.position", check_position},
+    {"analysis.structure", check_analysis_structure},
+    {"analysis.reference", check_reference},
+};
+
+void read_checked(Reader& r, Target& t, const Key& k, const std::string& key) {
+  read_key(r, t, k, t.s->kind, key);
+  if (const auto it = checks.find(k.name); it != checks.end()) it->second(r, t);
+}
+
+// The keys of a section that the scenario's kind reads; the others take their defaults.
+void read_section(Reader& r, Target& t, std::string_view section) {
+  for (const Key& k : schema()) {
+    if (section_of(k) != section || is_structure_key(k)) continue;
+    if (reads(k, t.s->kind)) {
+      read_checked(r, t, k, k.name);
+    } else {
+      apply_default(t, k, t.s->kind);
+    }
+  }
+}
+
+// One structure's keys: those of its kind (known once structure.kind, the first, is read).
+void read_structure(Reader& r, Target& t, const std::string& p, const std::string& name,
                     StructureScenario& st) {
   st.key_prefix = p;
-  st.kind = r.choice(p + ".kind", StructureKind::cone, kind_names);
-  st.name = r.string(p + ".name", name.empty() ? name_of(st.kind, kind_names) : name);
-  if (!valid_name(st.name)) {
-    throw r.error(p + ".name", fmt::format("'{}': a structure name is 1 to 64 letters, digits, "
-                                           "'_' or '-'",
-                                           st.name));
-  }
-  st.velocity = r.number(p + ".velocity", Dim::velocity, 0.0);
-  st.direction = r.vector3(p + ".direction", Dim::none, Vec3{1.0, 0.0, 0.0});
-  const double len = norm(st.direction);
-  if (!(len > 0.0)) throw r.error(p + ".direction", "must not be the zero vector");
-  st.direction = unit(st.direction);
-  const double level = s.water.level, h = s.ice.thickness, d = s.ice.particle_diameter;
-  switch (st.kind) {
-    case StructureKind::cone: {
-      st.waterline_diameter =
-          r.number(p + ".waterline_diameter", Dim::length, std::nullopt, positive);
-      st.cone_angle_deg = r.number(p + ".cone_angle_deg", Dim::angle, 60.0, closed(1.0, 89.0));
-      st.top_diameter = r.number(p + ".top_diameter", Dim::length, std::nullopt, positive);
-      if (!(st.top_diameter < st.waterline_diameter)) {
-        throw r.error(p + ".top_diameter",
-                      fmt::format("{} m must be smaller than the waterline diameter {} m",
-                                  st.top_diameter, st.waterline_diameter));
-      }
-      const double tan_a = std::tan(st.cone_angle_deg * std::acos(-1.0) / 180.0);
-      const double rise = 0.5 * (st.waterline_diameter - st.top_diameter) * tan_a;
-      st.height = r.number(p + ".height", Dim::length, rise + 5.0 * h, positive);
-      const double reach = 0.5 * st.waterline_diameter + h / tan_a + 0.5 * d;
-      st.position = r.vector3(p + ".position", Dim::length, Vec3{-reach, 0.0, level});
-      // the waterline diameter is at the local height 0, i.e. at position.z
-      const double top = st.position.z + rise, bottom = top - st.height;
-      if (!(bottom <= level && top >= level)) {
-        throw r.error(top < level || !r.has(p + ".position") ? p + ".height" : p + ".position",
-                      fmt::format("the cone does not reach the water surface: it spans z = {:.4g} "
-                                  "to {:.4g} m and the water level is {:.4g} m",
-                                  bottom, top, level));
-      }
-      break;
-    }
-    case StructureKind::cylinder: {
-      st.diameter = r.number(p + ".diameter", Dim::length, std::nullopt, positive);
-      st.bottom_elevation = r.number(p + ".bottom_elevation", Dim::length, level - 0.5);
-      st.top_elevation = r.number(p + ".top_elevation", Dim::length, level + 0.5);
-      if (!(st.top_elevation > st.bottom_elevation)) {
-        throw r.error(p + ".top_elevation", "must lie above bottom_elevation");
-      }
-      st.position =
-          r.vector3(p + ".position", Dim::length, Vec3{-0.5 * (st.diameter + d), 0.0, 0.0});
-      break;
-    }
-    case StructureKind::plane: {
-      st.normal = r.vector3(p + ".normal", Dim::none, std::nullopt);
-      const double nl = norm(st.normal);
-      if (!(nl > 0.0)) throw r.error(p + ".normal", "must not be the zero vector");
-      st.normal = unit(st.normal);
-      st.position = r.vector3(p + ".position", Dim::length, std::nullopt);
-      break;
-    }
-    case StructureKind::mesh: {
-      st.file = r.string(p + ".file", std::nullopt);
-      st.scale = r.number(p + ".scale", Dim::none, 1.0, positive);
-      st.position = r.vector3(p + ".position", Dim::length, Vec3{});
-      st.file = beside_scenario(r, st.file);
-      if (!std::filesystem::exists(st.file)) {
-        throw r.error(p + ".file", fmt::format("mesh file '{}' does not exist", st.file));
-      }
-      break;
+  t.st = &st;
+  t.prefix = p;
+  t.table_name = name;
+  for (const Key& k : schema()) {
+    if (is_structure_key(k) && (k.structure_kinds & bit(st.kind)) != 0) {
+      read_checked(r, t, k, p + k.name.substr(std::string_view("structure").size()));
     }
   }
+  t.st = nullptr;
 }
 
-void read_structures(Reader& r, const Scenario& s, toml::table& root,
-                     std::vector<StructureScenario>& out) {
+void read_structures(Reader& r, Target& t, toml::table& root) {
+  std::vector<StructureScenario>& out = t.s->structures;
   r.known().insert("structure");
-  toml::table* t = root["structure"].as_table();
-  if (t == nullptr) {
+  toml::table* table = root["structure"].as_table();
+  if (table == nullptr) {
     if (root.contains("structure")) throw r.error("structure", "expected a table [structure]");
     return;
   }
-  if (t->empty()) {
+  if (table->empty()) {
     throw r.error("structure",
                   "the [structure] table is empty: give its kind and keys, or one "
                   "[structure.NAME] table per structure");
   }
   bool single = false;
-  for (auto&& [k, v] : *t) {
+  for (auto&& [k, v] : *table) {
     if (!v.is_table()) single = true;
   }
   if (single) {
     out.emplace_back();
-    read_structure(r, s, "structure", "", out.back());
+    read_structure(r, t, "structure", "", out.back());
     return;
   }
   // in the order of the file (the table itself is sorted by name)
   std::vector<std::pair<std::uint32_t, std::string>> order;
-  for (auto&& [k, v] : *t) {
+  for (auto&& [k, v] : *table) {
     const std::string name(k.str());
     if (!valid_name(name)) {
       throw r.error_at("structure." + name, &v,
@@ -317,77 +325,12 @@ void read_structures(Reader& r, const Scenario& s, toml::table& root,
   std::sort(order.begin(), order.end());
   for (const auto& [line, name] : order) {
     out.emplace_back();
-    read_structure(r, s, "structure." + name, name, out.back());
+    read_structure(r, t, "structure." + name, name, out.back());
   }
   std::set<std::string> names;
   for (const StructureScenario& st : out) {
     if (!names.insert(st.name).second) {
       throw r.error(st.key_prefix + ".name", fmt::format("two structures are named '{}'", st.name));
-    }
-  }
-}
-
-// A bending test stops after failure: its duration is only a limit (0: none), and it runs
-// without gravity by default (sigma_f = 3 F S / (2 b h^2) leaves the self-weight out).
-void read_run(Reader& r, RunScenario& run, bool bending) {
-  run.duration = r.number("run.duration", Dim::time, bending ? std::optional(0.0) : std::nullopt,
-                          bending ? non_negative : positive);
-  r.known().insert("run.time_step");
-  if (const toml::node* n = r.find("run.time_step");
-      n != nullptr && n->value_exact<std::string>() && *n->value_exact<std::string>() == "auto") {
-    run.time_step = 0.0;
-  } else if (n != nullptr) {
-    run.time_step = r.number("run.time_step", Dim::time, std::nullopt, positive);
-  }
-  run.time_step_safety = r.number("run.time_step_safety", Dim::none, 0.5, open_closed(0.0, 1.0));
-  run.seed = static_cast<std::uint64_t>(r.integer("run.seed", 1, 0, INT64_MAX));
-  run.threads = static_cast<int>(r.integer("run.threads", 0, 0, 1024));
-  run.gravity = r.number("run.gravity", Dim::acceleration, bending ? 0.0 : 9.81, non_negative);
-  run.allow_unstable_time_step = r.boolean("run.allow_unstable_time_step", false);
-}
-
-// A bending test samples and snapshots at intervals chosen from its estimated time to failure
-// (0: automatic) and writes no checkpoints.
-void read_output(Reader& r, const RunScenario& run, OutputScenario& o, bool bending) {
-  o.force_interval = r.number("output.force_interval", Dim::time, bending ? 0.0 : 1e-3,
-                              bending ? non_negative : positive);
-  o.snapshot_interval =
-      r.number("output.snapshot_interval", Dim::time, bending ? 0.0 : 0.1, non_negative);
-  o.checkpoint_interval =
-      bending ? 0.0 : r.number("output.checkpoint_interval", Dim::time, 0.1, non_negative);
-  o.progress_interval = r.number("output.progress_interval", Dim::time, 2.0, positive);
-  if (run.time_step > 0.0 && o.force_interval > 0.0 && o.force_interval < run.time_step) {
-    throw r.error("output.force_interval", fmt::format("{} s is shorter than the time step {} s",
-                                                       o.force_interval, run.time_step));
-  }
-}
-
-void read_analysis(Reader& r, const Scenario& s, AnalysisScenario& a) {
-  a.structure = r.string("analysis.structure", "");
-  if (!a.structure.empty() &&
-      std::none_of(s.structures.begin(), s.structures.end(),
-                   [&](const StructureScenario& st) { return st.name == a.structure; })) {
-    throw r.error("analysis.structure", fmt::format("no structure is named '{}'", a.structure));
-  }
-  a.start_time = r.number("analysis.start_time", Dim::time, 0.0, non_negative);
-  a.lowpass_frequency = r.number("analysis.lowpass_frequency", Dim::frequency, 10.0, non_negative);
-  a.rayleigh_fraction =
-      r.number("analysis.rayleigh_fraction", Dim::none, 0.5, {Range::open_open, 0.0, 1.0});
-  a.floor_fraction = r.number("analysis.floor_fraction", Dim::none, 0.2, half_open(0.0, 1.0));
-  a.psd_segment = r.number("analysis.psd_segment", Dim::time, 10.0, positive);
-  a.flexural_strength = r.optional_number("analysis.flexural_strength", Dim::pressure, positive);
-  if (!a.flexural_strength) a.flexural_strength = s.ice.flexural_strength;
-  a.elastic_modulus = r.number("analysis.elastic_modulus", Dim::pressure, 60e6, positive);
-  a.poisson_ratio = r.number("analysis.poisson_ratio", Dim::none, 0.3, half_open(0.0, 0.5));
-  a.reference = r.string("analysis.reference", "");
-  if (!a.reference.empty()) {
-    if (!std::filesystem::path(a.reference).is_absolute()) {
-      const auto base = std::filesystem::path(r.file()).parent_path();
-      a.reference = std::filesystem::absolute(base / a.reference).lexically_normal().string();
-    }
-    if (!std::filesystem::exists(a.reference)) {
-      throw r.error("analysis.reference",
-                    fmt::format("reference file '{}' does not exist", a.reference));
     }
   }
 }
@@ -511,25 +454,6 @@ std::string resolve_override_key(const toml::table& root, const Override& o) {
   return key;
 }
 
-// The sections of an ice-structure run after the bonds.
-void read_sheet_run(Reader& r, Scenario& s, toml::table& root) {
-  read_water(r, s.water);
-  if (s.water.enabled && !(s.ice.density < s.water.density)) {
-    throw r.error("ice.density", fmt::format("ice of {} kg/m^3 does not float in water of {} "
-                                             "kg/m^3",
-                                             s.ice.density, s.water.density));
-  }
-  read_structures(r, s, root, s.structures);
-  s.boundary.x_min = r.choice("boundary.x_min", EdgeBoundary::free, edge_names);
-  s.boundary.x_max = r.choice("boundary.x_max", EdgeBoundary::roller, edge_names);
-  s.boundary.y_min = r.choice("boundary.y_min", EdgeBoundary::roller, edge_names);
-  s.boundary.y_max = r.choice("boundary.y_max", EdgeBoundary::roller, edge_names);
-  s.boundary.push_velocity = r.number("boundary.push_velocity", Dim::velocity, 0.0, non_negative);
-  read_run(r, s.run, false);
-  read_output(r, s.run, s.output, false);
-  read_analysis(r, s, s.analysis);
-}
-
 }  // namespace
 
 InputError Scenario::error(const std::string& key, const std::string& what) const {
@@ -580,24 +504,28 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
   if (const auto src = root.at_path("provenance.scenario").value<std::string>()) s.source = *src;
   std::optional<InputError> first;
   try {
-    s.title = r.string("title", "");
-    s.kind = r.choice("kind", ScenarioKind::ice_structure, scenario_kind_names);
+    Target t{&s};
+    read_section(r, t, "");  // title, kind
     const bool bending = s.kind == ScenarioKind::three_point_bending;
-    read_ice(r, s.ice, bending);
-    if (bending) read_bending(r, s);
-    const ContactScenario particle_defaults{2.5e6, 2.5e5, 0.2, 0.3};
-    read_contact(r, "contact", s.contact, particle_defaults);
-    ContactScenario wall_defaults = s.contact;
-    wall_defaults.friction = bending ? 0.0 : 0.15;  // bending: frictionless rollers and platen
-    read_contact(r, "wall_contact", s.wall_contact, wall_defaults);
-    read_bond(r, s, s.bond);
-    if (bending) {  // no water, structures, boundaries or load analysis
-      s.water.enabled = false;
-      read_run(r, s.run, true);
-      read_output(r, s.run, s.output, true);
-    } else {
-      read_sheet_run(r, s, root);
+    // a bending test has no water, structures, boundaries or load analysis
+    for (const char* section : {"ice", "bending", "contact", "wall_contact", "bond", "water"}) {
+      read_section(r, t, section);
     }
+    if (!bending) {
+      if (s.water.enabled && !(s.ice.density < s.water.density)) {
+        throw r.error("ice.density", fmt::format("ice of {} kg/m^3 does not float in water of {} "
+                                                 "kg/m^3",
+                                                 s.ice.density, s.water.density));
+      }
+      read_structures(r, t, root);
+    }
+    for (const char* section : {"boundary", "run", "output"}) read_section(r, t, section);
+    if (s.run.time_step > 0.0 && s.output.force_interval > 0.0 &&
+        s.output.force_interval < s.run.time_step) {
+      throw r.error("output.force_interval", fmt::format("{} s is shorter than the time step {} s",
+                                                         s.output.force_interval, s.run.time_step));
+    }
+    read_section(r, t, "analysis");
   } catch (const InputError& e) {
     first = e;
   }
@@ -652,57 +580,8 @@ double parse_stress_option(const std::string& option, const std::string& text) {
 
 const std::vector<std::string>& scenario_keys() {
   static const std::vector<std::string> keys = [] {
-    // the keys a full scenario reads: every kind of structure once
-    const std::string base = R"(
-[ice]
-length = 1.0
-width = 1.0
-thickness = 0.03
-particle_diameter = 0.03
-[bond]
-strength = 1e5
-[run]
-duration = 1.0
-)";
     std::set<std::string> all;
-    for (const char* kind : {"cone", "cylinder", "plane"}) {
-      std::string text = base + "[structure]\nkind = \"" + kind + "\"\n";
-      if (std::string(kind) == "cone") text += "waterline_diameter = 0.5\ntop_diameter = 0.2\n";
-      if (std::string(kind) == "cylinder") text += "diameter = 0.5\n";
-      if (std::string(kind) == "plane")
-        text += "normal = [1.0, 0.0, 0.0]\nposition = [0.0, 0.0, 0.0]\n";
-      toml::table root = toml::parse(text, std::string_view("keys"));
-      Reader r(root, "keys");
-      Scenario s;
-      r.choice("kind", ScenarioKind::ice_structure, scenario_kind_names);
-      read_ice(r, s.ice, false);
-      read_contact(r, "contact", s.contact, {1, 1, 0, 1});
-      read_contact(r, "wall_contact", s.wall_contact, {1, 1, 0, 1});
-      read_bond(r, s, s.bond);
-      read_water(r, s.water);
-      read_structures(r, s, root, s.structures);
-      for (const char* e : {"x_min", "x_max", "y_min", "y_max"}) {
-        r.choice(std::string("boundary.") + e, EdgeBoundary::free, edge_names);
-      }
-      r.number("boundary.push_velocity", Dim::velocity, 0.0);
-      read_run(r, s.run, false);
-      read_output(r, s.run, s.output, false);
-      read_analysis(r, s, s.analysis);
-      r.string("title", "");
-      all.insert(r.known().begin(), r.known().end());
-    }
-    {  // the bending test's own keys
-      toml::table root = toml::parse(base, std::string_view("keys"));
-      Reader r(root, "keys");
-      Scenario s;
-      read_ice(r, s.ice, true);
-      read_bending(r, s);
-      read_run(r, s.run, true);
-      read_output(r, s.run, s.output, true);
-      all.insert(r.known().begin(), r.known().end());
-    }
-    all.insert({"structure.file", "structure.scale"});  // mesh (needs a file to be read)
-    all.erase("structure");
+    for (const Key& k : schema()) all.insert(k.name);
     return std::vector<std::string>(all.begin(), all.end());
   }();
   return keys;
