@@ -30,7 +30,7 @@ std::vector<Key> sheet_keys() {
        .doc = "extent along x (the drive direction)",
        .to = in(&Scenario::ice, &IceScenario::length),
        .bending = V{constant(0.0, "`bending.span` + `ice.thickness`"), non_negative,
-                    "the specimen's length along the span (0 is the default)"}},
+                    "the specimen's length along the span"}},
       {.name = "ice.width",
        .dim = Dim::length,
        .def = required(),
@@ -196,7 +196,8 @@ std::vector<Key> sheet_keys() {
        .range = closed(0.0, 10.0),
        .doc = "Coulomb coefficient",
        .to = in(&Scenario::wall_contact, &ContactScenario::friction),
-       .bending = V{constant(0.0), std::nullopt, "of the supports and the platen: rollers"},
+       .bending = V{constant(0.0), std::nullopt,
+                    "Coulomb coefficient of the supports and the platen (rollers)"},
        .paper = true},
       {.name = "wall_contact.restitution",
        .def =
