@@ -91,6 +91,7 @@ add_executable(icedem
   apps/icedem/cmd_run.cpp
   apps/icedem/cmd_report.cpp
   apps/icedem/cmd_calibrate.cpp
+  apps/icedem/cmd_schema.cpp
   ${CMAKE_BINARY_DIR}/generated/report_script.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)

@@ -25,6 +25,7 @@ void add_bench_command(CLI::App& app, Action& run);
 void add_run_command(CLI::App& app, Action& run);  // run, check and analyze
 void add_report_command(CLI::App& app, Action& run);
 void add_calibrate_command(CLI::App& app, Action& run);
+void add_schema_command(CLI::App& app, Action& run);  // the scenario keys (--markdown)
 
 // `icedem run` of a three_point_bending scenario into `out` (prepared by the caller).
 int run_bending_scenario(const icedem::Scenario& s, const std::string& out, bool quiet);
