@@ -18,6 +18,7 @@ add_executable(icedem_tests
   unit/test_failure_summary.cpp
   unit/test_strength_fit.cpp
   unit/test_scenario_bending.cpp
+  unit/test_scenario_schema.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -54,6 +55,10 @@ add_test(NAME cli.run_time_step_override
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-cone.toml)
 set_tests_properties(cli.run_time_step_override PROPERTIES
   PASS_REGULAR_EXPRESSION "time step 1e-05 s \\(set; the automatic choice would be")
+add_test(NAME cli.schema_markdown_is_the_document
+         COMMAND sh -c "sed -n '/<!-- schema:begin/,/<!-- schema:end/p' \"$2\" > \"$3\" && \"$1\" schema --markdown | grep -v '^$' | diff \"$3\" -"
+                 sh $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/docs/scenario-format.md
+                 ${CMAKE_CURRENT_BINARY_DIR}/schema-doc-tables.md)
 add_test(NAME cli.bench_json COMMAND icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
 set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"particle_steps_per_s\".*\"state_hash\"")

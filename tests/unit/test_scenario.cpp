@@ -13,6 +13,7 @@
 #include "icedem/io/input_error.hpp"
 #include "icedem/scenario/build.hpp"
 #include "icedem/scenario/scenario.hpp"
+#include "icedem/scenario/schema.hpp"
 #include "temp_dir.hpp"
 
 namespace icedem {
@@ -295,14 +296,28 @@ TEST(Scenario, StructureNamesAreSafeForTablesAndColumns) {
   EXPECT_NO_THROW((void)parse_scenario(with("structure", "name = \"cone_1-a\""), "c"));
 }
 
-TEST(Scenario, EveryKeyIsDocumented) {
+TEST(Scenario, DocumentHoldsTheSchemasKeyTables) {
   std::ifstream in(std::string(ICEDEM_SOURCE_DIR) + "/docs/scenario-format.md");
   ASSERT_TRUE(in) << "docs/scenario-format.md is missing";
-  std::stringstream doc;
-  doc << in.rdbuf();
+  // the generated parts: from each <!-- schema:begin NAME --> line to its end marker
+  std::string line, generated;
+  bool inside = false;
+  int blocks = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("<!-- schema:begin ", 0) == 0) {
+      if (blocks++ > 0) generated += "\n";
+      inside = true;
+    }
+    if (inside) generated += line + "\n";
+    if (line.rfind("<!-- schema:end ", 0) == 0) inside = false;
+  }
+  EXPECT_FALSE(inside) << "a schema:begin marker without its end";
+  EXPECT_EQ(generated, scenario_detail::markdown_tables())
+      << "regenerate the key tables of docs/scenario-format.md with `icedem schema --markdown`";
   for (const std::string& key : scenario_keys()) {
     // each key appears in the table of its section as `section.key`
-    EXPECT_NE(doc.str().find("`" + key + "`"), std::string::npos) << key << " is not documented";
+    EXPECT_NE(generated.find("| `" + key + "` |"), std::string::npos)
+        << key << " is not documented";
   }
   // the keys the issue asks for by name exist
   for (const char* k :
