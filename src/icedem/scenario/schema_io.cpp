@@ -87,25 +87,18 @@ std::optional<T> as(const std::optional<Value>& v) {
   return std::get<T>(*v);
 }
 
-// As Reader::choice, with the default given by its name.
-template <typename E>
-E read_choice(Reader& r, const std::string& key, const std::optional<Value>& def) {
-  std::string names;
-  for (const auto& [name, value] : names_for<E>())
-    names.append(names.empty() ? "" : ", ").append(name);
-  const std::string s = r.string(key, as<std::string>(def));
-  for (const auto& [name, value] : names_for<E>()) {
-    if (name == s) return value;
-  }
-  throw r.error(key, fmt::format("'{}' is not one of: {}", s, names));
-}
-
 template <typename E>
 E value_of(const std::string& name) {
   for (const auto& [n, v] : names_for<E>()) {
     if (n == name) return v;
   }
   throw std::logic_error("schema: '" + name + "' is not a name of the enumeration");
+}
+
+// Every choice key has a constant default, given by its name.
+template <typename E>
+E read_choice(Reader& r, const std::string& key, const std::optional<Value>& def) {
+  return r.choice(key, value_of<E>(std::get<std::string>(*def)), names_for<E>());
 }
 
 }  // namespace
