@@ -62,6 +62,10 @@ add_library(icedem_core STATIC
   src/icedem/io/records.cpp
   src/icedem/scenario/scenario.cpp
   src/icedem/scenario/resolved.cpp
+  src/icedem/scenario/schema.cpp
+  src/icedem/scenario/schema_run.cpp
+  src/icedem/scenario/schema_io.cpp
+  src/icedem/scenario/schema_markdown.cpp
   src/icedem/scenario/build.cpp
   src/icedem/analysis/peaks.cpp
   src/icedem/analysis/psd.cpp
@@ -95,6 +99,7 @@ add_executable(icedem
   apps/icedem/cmd_analyze.cpp
   apps/icedem/cmd_report.cpp
   apps/icedem/cmd_calibrate.cpp
+  apps/icedem/cmd_schema.cpp
   ${CMAKE_BINARY_DIR}/generated/report_script.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)

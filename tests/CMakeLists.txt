@@ -18,6 +18,7 @@ add_executable(icedem_tests
   unit/test_failure_summary.cpp
   unit/test_strength_fit.cpp
   unit/test_scenario_bending.cpp
+  unit/test_scenario_schema.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -61,6 +62,10 @@ add_output_test(cli.run_time_step_override "time step 1e-05 s \\(set; the automa
                 --set run.time_step=1e-5)
 add_output_test(cli.bench_json "\"particle_steps_per_s\".*\"state_hash\""
                 icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
+add_test(NAME cli.schema_markdown_is_the_document
+         COMMAND sh -c "sed -n '/<!-- schema:begin/,/<!-- schema:end/p' \"$2\" > \"$3\" && \"$1\" schema --markdown | grep -v '^$' | diff \"$3\" -"
+                 sh $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/docs/scenario-format.md
+                 ${CMAKE_CURRENT_BINARY_DIR}/schema-doc-tables.md)
 
 # the code follows .clang-format
 add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-format.sh)

@@ -23,6 +23,7 @@ void add_check_command(CLI::App& app, Action& run);
 void add_analyze_command(CLI::App& app, Action& run);
 void add_report_command(CLI::App& app, Action& run);
 void add_calibrate_command(CLI::App& app, Action& run);
+void add_schema_command(CLI::App& app, Action& run);  // the scenario keys (--markdown)
 
 // The scenario options of `icedem run` and `icedem check`.
 struct ScenarioOptions {
