@@ -48,8 +48,8 @@ configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/ve
 add_library(icedem_core STATIC
   src/icedem/core/bonds.cpp
   src/icedem/core/parallel.cpp
-  src/icedem/core/simulation.cpp
-  src/icedem/core/timestep.cpp
+  src/icedem/engine/simulation.cpp
+  src/icedem/engine/timestep.cpp
   src/icedem/models/damping.cpp
   src/icedem/neighbor/neighbor_list.cpp
   src/icedem/geometry/revolved.cpp
@@ -66,18 +66,18 @@ add_library(icedem_core STATIC
   src/icedem/scenario/schema_run.cpp
   src/icedem/scenario/schema_io.cpp
   src/icedem/scenario/schema_markdown.cpp
-  src/icedem/scenario/build.cpp
+  src/icedem/scenario/model.cpp
   src/icedem/analysis/peaks.cpp
   src/icedem/analysis/psd.cpp
   src/icedem/analysis/iso19906.cpp
   src/icedem/analysis/load_analysis.cpp
-  src/icedem/build/sheet.cpp
-  src/icedem/build/bonding.cpp
-  src/icedem/build/bench_sheet.cpp
+  src/icedem/generate/sheet.cpp
+  src/icedem/generate/bonding.cpp
+  src/icedem/generate/bench_sheet.cpp
   src/icedem/calibration/bending.cpp
   src/icedem/calibration/strength_fit.cpp
-  src/icedem/calibration/bending_run.cpp
-  src/icedem/calibration/sweep.cpp
+  src/icedem/run/bending_run.cpp
+  src/icedem/run/sweep.cpp
   src/icedem/run/ice_run.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
 )

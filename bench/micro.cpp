@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#include "icedem/build/bench_sheet.hpp"
+#include "icedem/generate/bench_sheet.hpp"
 #include "icedem/models/linear_contact.hpp"
 #include "icedem/models/parallel_bond.hpp"
 

@@ -67,6 +67,11 @@ add_test(NAME cli.schema_markdown_is_the_document
                  sh $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/docs/scenario-format.md
                  ${CMAKE_CURRENT_BINARY_DIR}/schema-doc-tables.md)
 
+# the library's folders are layers with no include going up or sideways (tools/check-layers.py)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layers.includes_go_down COMMAND ${Python3_EXECUTABLE}
+         ${PROJECT_SOURCE_DIR}/tools/check-layers.py ${PROJECT_SOURCE_DIR}/src/icedem)
+
 # the code follows .clang-format
 add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-format.sh)
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "icedem/core/parallel.hpp"
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 namespace icedem::testing {
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "icedem/build/bench_sheet.hpp"
+#include "icedem/generate/bench_sheet.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem::cli {

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "icedem/calibration/bending_run.hpp"
 #include "icedem/calibration/strength_fit.hpp"
-#include "icedem/calibration/sweep.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/run/bending_run.hpp"
+#include "icedem/run/sweep.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem::cli {

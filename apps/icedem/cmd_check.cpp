@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "icedem/calibration/bending_run.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/run/bending_run.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "icedem/version.hpp"
 

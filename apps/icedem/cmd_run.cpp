@@ -10,10 +10,10 @@
 
 #include "commands.hpp"
 #include "icedem/analysis/load_analysis.hpp"
-#include "icedem/calibration/bending_run.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/run/bending_run.hpp"
 #include "icedem/run/ice_run.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "icedem/version.hpp"
 

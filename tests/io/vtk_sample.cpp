@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 #include "icedem/io/vtk.hpp"
 #include "io/sample_scene.hpp"
 

@@ -4,10 +4,10 @@
 
 #include <random>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/build/sheet.hpp"
 #include "icedem/core/parallel.hpp"
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
+#include "icedem/generate/bonding.hpp"
+#include "icedem/generate/sheet.hpp"
 #include "icedem/models/damping.hpp"
 #include "support.hpp"
 

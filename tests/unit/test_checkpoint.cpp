@@ -12,9 +12,9 @@
 #include <fstream>
 #include <iterator>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/build/sheet.hpp"
 #include "icedem/core/parallel.hpp"
+#include "icedem/generate/bonding.hpp"
+#include "icedem/generate/sheet.hpp"
 #include "icedem/models/damping.hpp"
 #include "support.hpp"
 

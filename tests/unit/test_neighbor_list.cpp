@@ -37,16 +37,17 @@ TEST(NeighborList, MatchesBruteForceAndIsSorted) {
   ASSERT_EQ(nl.size(), expected.size());
   std::set<std::pair<std::uint32_t, std::uint32_t>> got;
   for (std::size_t k = 0; k < nl.size(); ++k) {
-    got.insert({nl.pi[k], nl.pj[k]});
+    got.insert({nl.pair_i[k], nl.pair_j[k]});
     if (k > 0) {
-      EXPECT_TRUE(nl.pi[k - 1] < nl.pi[k] || nl.pj[k - 1] < nl.pj[k]);
+      EXPECT_TRUE(nl.pair_i[k - 1] < nl.pair_i[k] || nl.pair_j[k - 1] < nl.pair_j[k]);
     }
   }
   EXPECT_EQ(got, expected);
   // CSR by i and transpose by j are consistent
   for (std::size_t p = 0; p < ps.size(); ++p) {
-    for (auto k = nl.start[p]; k < nl.start[p + 1]; ++k) EXPECT_EQ(nl.pi[k], p);
-    for (auto e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e) EXPECT_EQ(nl.pj[nl.by_j[e]], p);
+    for (auto k = nl.start[p]; k < nl.start[p + 1]; ++k) EXPECT_EQ(nl.pair_i[k], p);
+    for (auto e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e)
+      EXPECT_EQ(nl.pair_j[nl.by_j[e]], p);
   }
 }
 
@@ -55,7 +56,8 @@ TEST(NeighborList, RebuildOnlyAfterHalfSkinAndHistorySurvives) {
   NeighborList nl;
   nl.set_skin(0.004);
   nl.build(ps);
-  for (std::size_t k = 0; k < nl.size(); ++k) nl.xi[k] = {double(nl.pi[k]), double(nl.pj[k]), 1.0};
+  for (std::size_t k = 0; k < nl.size(); ++k)
+    nl.xi[k] = {double(nl.pair_i[k]), double(nl.pair_j[k]), 1.0};
   const auto old_pairs = brute_force(ps, 0.004);
   ps.x[3].x += 0.0019;  // less than half the skin
   EXPECT_FALSE(nl.needs_rebuild(ps));
@@ -68,9 +70,9 @@ TEST(NeighborList, RebuildOnlyAfterHalfSkinAndHistorySurvives) {
   int kept = 0;
   for (std::size_t k = 0; k < nl.size(); ++k) {
     // every pair kept its own history; pairs new to the list start from zero
-    if (old_pairs.count({nl.pi[k], nl.pj[k]})) {
+    if (old_pairs.count({nl.pair_i[k], nl.pair_j[k]})) {
       ++kept;
-      EXPECT_EQ(nl.xi[k], (Vec3{double(nl.pi[k]), double(nl.pj[k]), 1.0}));
+      EXPECT_EQ(nl.xi[k], (Vec3{double(nl.pair_i[k]), double(nl.pair_j[k]), 1.0}));
     } else {
       EXPECT_EQ(nl.xi[k], Vec3{});
     }

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "icedem/build/bench_sheet.hpp"
 #include "icedem/core/parallel.hpp"
+#include "icedem/generate/bench_sheet.hpp"
 
 namespace {
 std::atomic<bool> counting{false};

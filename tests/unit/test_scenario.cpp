@@ -11,7 +11,7 @@
 #include <string>
 
 #include "icedem/io/input_error.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "icedem/scenario/schema.hpp"
 #include "temp_dir.hpp"

@@ -8,7 +8,7 @@
 
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "temp_dir.hpp"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/build/sheet.hpp"
+#include "icedem/generate/bonding.hpp"
+#include "icedem/generate/sheet.hpp"
 #include "support.hpp"
 
 using namespace icedem;

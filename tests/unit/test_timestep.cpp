@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
 #include "icedem/models/damping.hpp"
 #include "support.hpp"
 

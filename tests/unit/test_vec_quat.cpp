@@ -2,8 +2,8 @@
 
 #include <numbers>
 
-#include "icedem/core/quat.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/quat.hpp"
+#include "icedem/math/vec3.hpp"
 
 using namespace icedem;
 

@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
+#include "icedem/generate/bonding.hpp"
 
 namespace icedem {
 

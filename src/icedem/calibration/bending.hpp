@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "icedem/build/sheet.hpp"
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
+#include "icedem/generate/sheet.hpp"
 
 namespace icedem {
 

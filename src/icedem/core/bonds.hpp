@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <vector>
 
-#include "icedem/core/quat.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/quat.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 
@@ -31,7 +31,7 @@ struct ParticleStore {
   std::vector<Vec3> v;             // velocity [m/s]
   std::vector<Vec3> w;             // angular velocity [rad/s]
   std::vector<Vec3> f;             // force [N]
-  std::vector<Vec3> t;             // torque [N m]
+  std::vector<Vec3> torque;        // [N m]
   std::vector<Quat> q;             // orientation
   std::vector<double> r;           // radius [m]
   std::vector<double> inv_m;       // 1 / mass [1/kg]
@@ -53,7 +53,7 @@ struct ParticleStore {
     v.emplace_back();
     w.emplace_back();
     f.emplace_back();
-    t.emplace_back();
+    torque.emplace_back();
     q.emplace_back();
     r.push_back(radius);
     inv_m.push_back(1.0 / mass);

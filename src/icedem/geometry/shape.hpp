@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

@@ -1,7 +1,7 @@
 #include "icedem/io/checkpoint.hpp"
 
-#include "icedem/core/fnv.hpp"
 #include "icedem/io/atomic_file.hpp"
+#include "icedem/math/fnv.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -388,7 +388,7 @@ void visit_body(Io& io, Sim& sim, const Counts& c) {
   io.array(ps.v, n);
   io.array(ps.w, n);
   io.array(ps.f, n);
-  io.array(ps.t, n);
+  io.array(ps.torque, n);
   io.array(ps.q, n);
   io.array(ps.inv_m, n);
   io.array(ps.inv_i, n);
@@ -414,8 +414,8 @@ void visit_body(Io& io, Sim& sim, const Counts& c) {
   io.scalar(CheckpointAccess::skin(nl));
   io.scalar(CheckpointAccess::builds(nl));
   io.array(CheckpointAccess::x_at_build(nl), n);
-  io.index(nl.pi, np, n);
-  io.index(nl.pj, np, n);
+  io.index(nl.pair_i, np, n);
+  io.index(nl.pair_j, np, n);
   io.array(nl.xi, np);
   io.array(nl.touching, np);
   io.array(nl.bonded, np);

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 namespace icedem {
 

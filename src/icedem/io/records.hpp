@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "icedem/core/bonds.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

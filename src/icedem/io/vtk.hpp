@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 namespace icedem {
 

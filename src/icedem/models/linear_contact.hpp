@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

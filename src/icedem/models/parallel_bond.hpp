@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "icedem/core/bonds.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

@@ -103,16 +103,16 @@ void NeighborList::for_each_candidate(const ParticleStore& ps, std::uint32_t i,
 }
 
 std::uint32_t NeighborList::find(std::uint32_t i, std::uint32_t j) const {
-  const auto first = pj.begin() + start[i], last = pj.begin() + start[i + 1];
+  const auto first = pair_j.begin() + start[i], last = pair_j.begin() + start[i + 1];
   const auto it = std::lower_bound(first, last, j);
-  return it != last && *it == j ? static_cast<std::uint32_t>(it - pj.begin()) : no_pair;
+  return it != last && *it == j ? static_cast<std::uint32_t>(it - pair_j.begin()) : no_pair;
 }
 
 void NeighborList::build(const ParticleStore& ps) {
   const std::size_t n = ps.size();
   // keep the previous list to carry the contact history over
   old_start_.swap(start);
-  old_pj_.swap(pj);
+  old_pair_j_.swap(pair_j);
   old_xi_.swap(xi);
   const bool have_old = old_start_.size() == n + 1;
 
@@ -126,8 +126,8 @@ void NeighborList::build(const ParticleStore& ps) {
   }
   for (std::size_t p = 0; p < n; ++p) start[p + 1] += start[p];
   const std::size_t np = start[n];
-  pi.resize(np);
-  pj.resize(np);
+  pair_i.resize(np);
+  pair_j.resize(np);
   xi.resize(np);
   touching.assign(np, 0);
   bonded.assign(np, 0);
@@ -139,25 +139,25 @@ void NeighborList::build(const ParticleStore& ps) {
     std::uint32_t k = start[p];
     const auto i = static_cast<std::uint32_t>(p);
     for_each_candidate(ps, i, [&](std::uint32_t j) {
-      pi[k] = i;
-      pj[k++] = j;
+      pair_i[k] = i;
+      pair_j[k++] = j;
     });
-    std::sort(pj.begin() + start[p], pj.begin() + start[p + 1]);
+    std::sort(pair_j.begin() + start[p], pair_j.begin() + start[p + 1]);
     // carry history: both lists hold particle p's partners in ascending order
     std::uint32_t o = have_old ? old_start_[p] : 0;
     const std::uint32_t o_end = have_old ? old_start_[p + 1] : 0;
     for (std::uint32_t s = start[p]; s < start[p + 1]; ++s) {
-      while (o < o_end && old_pj_[o] < pj[s]) ++o;
-      xi[s] = (o < o_end && old_pj_[o] == pj[s]) ? old_xi_[o] : Vec3{};
+      while (o < o_end && old_pair_j_[o] < pair_j[s]) ++o;
+      xi[s] = (o < o_end && old_pair_j_[o] == pair_j[s]) ? old_xi_[o] : Vec3{};
     }
   }
   // transpose by j (counting sort keeps pair order within each particle)
   by_j_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) ++by_j_start[pj[k] + 1];
+  for (std::size_t k = 0; k < np; ++k) ++by_j_start[pair_j[k] + 1];
   for (std::size_t p = 0; p < n; ++p) by_j_start[p + 1] += by_j_start[p];
   by_j.resize(np);
   count_.assign(by_j_start.begin(), by_j_start.end());
-  for (std::size_t k = 0; k < np; ++k) by_j[count_[pj[k]]++] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < np; ++k) by_j[count_[pair_j[k]]++] = static_cast<std::uint32_t>(k);
 
   x_at_build_.assign(ps.x.begin(), ps.x.end());
   ++builds_;

@@ -10,29 +10,29 @@
 #include <vector>
 
 #include "icedem/core/particles.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 
 class NeighborList {
  public:
   // pair data, index k
-  std::vector<std::uint32_t> pi, pj;   // particle indices, pi[k] < pj[k]
+  std::vector<std::uint32_t> pair_i, pair_j;  // particle indices, pair_i[k] < pair_j[k]
   std::vector<Vec3> xi;                // tangential spring displacement (contact history) [m]
   std::vector<std::uint8_t> touching;  // 1 when the pair's slots hold this step's contact load
   // 1 when an intact bond joins the pair: its contact is then evaluated in the bond loop, with
   // the bond's loads, and the pair loop skips it (set by the Simulation after each build)
   std::vector<std::uint8_t> bonded;
-  std::vector<Vec3> force_i;             // force on pi[k] this step (pj[k] gets the opposite) [N]
-  std::vector<Vec3> moment_i, moment_j;  // moments on pi[k] and pj[k] this step [N m]
+  std::vector<Vec3> force_i;  // force on pair_i[k] this step (pair_j[k] gets the opposite) [N]
+  std::vector<Vec3> moment_i, moment_j;  // moments on pair_i[k] and pair_j[k] this step [N m]
   // CSR by i: pairs of particle p as first member are [start[p], start[p+1])
   std::vector<std::uint32_t> start;
-  // by j: pair indices by_j[by_j_start[p] .. by_j_start[p+1]) have pj == p, ascending
+  // by j: pair indices by_j[by_j_start[p] .. by_j_start[p+1]) have pair_j == p, ascending
   std::vector<std::uint32_t> by_j_start, by_j;
 
   void set_skin(double skin) { skin_ = skin; }
   [[nodiscard]] double skin() const { return skin_; }
-  [[nodiscard]] std::size_t size() const { return pi.size(); }
+  [[nodiscard]] std::size_t size() const { return pair_i.size(); }
   [[nodiscard]] std::uint64_t builds() const { return builds_; }
 
   // Largest squared displacement of any particle since the last build (parallel, exact).
@@ -61,7 +61,7 @@ class NeighborList {
   int nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, count_;
   // previous list, for carrying history (scratch)
-  std::vector<std::uint32_t> old_start_, old_pj_;
+  std::vector<std::uint32_t> old_start_, old_pair_j_;
   std::vector<Vec3> old_xi_;
 };
 

@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "icedem/core/fnv.hpp"
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
+#include "icedem/math/fnv.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem {

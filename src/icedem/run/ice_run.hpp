@@ -19,7 +19,7 @@
 
 #include "icedem/io/records.hpp"
 #include "icedem/io/vtk.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem {

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "icedem/build/sheet.hpp"
-#include "icedem/core/vec3.hpp"
+#include "icedem/generate/sheet.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

@@ -1,4 +1,4 @@
-#include "icedem/calibration/bending_run.hpp"
+#include "icedem/run/bending_run.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/records.hpp"
 #include "icedem/io/vtk.hpp"
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "icedem/core/vec3.hpp"
+#include "icedem/math/vec3.hpp"
 
 namespace icedem {
 

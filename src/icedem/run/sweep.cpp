@@ -1,4 +1,4 @@
-#include "icedem/calibration/sweep.hpp"
+#include "icedem/run/sweep.hpp"
 
 #include <fmt/format.h>
 
@@ -13,10 +13,10 @@
 #include <sstream>
 #include <thread>
 
-#include "icedem/calibration/bending_run.hpp"
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
+#include "icedem/run/bending_run.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem {

@@ -1,4 +1,4 @@
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 namespace icedem {
 
@@ -57,7 +57,7 @@ TimeStepEstimate auto_time_step(const Simulation& sim, double safety, int steps_
   }
   const LinearContactLaw& cl = prm.contact;
   for (std::size_t k = 0; k < sim.neighbors.size(); ++k) {
-    const std::uint32_t i = sim.neighbors.pi[k], j = sim.neighbors.pj[k];
+    const std::uint32_t i = sim.neighbors.pair_i[k], j = sim.neighbors.pair_j[k];
     rows.add(ps, i, j, cl.kn, cl.ks, 0.0);
     rows.add(ps, j, i, cl.kn, cl.ks, 0.0);
     ++contacts[i];

@@ -1,4 +1,4 @@
-#include "icedem/build/sheet.hpp"
+#include "icedem/generate/sheet.hpp"
 
 #include <algorithm>
 #include <cmath>

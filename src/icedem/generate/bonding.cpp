@@ -1,4 +1,4 @@
-#include "icedem/build/bonding.hpp"
+#include "icedem/generate/bonding.hpp"
 
 #include <algorithm>
 
@@ -13,7 +13,7 @@ std::size_t bond_touching_pairs(const ParticleStore& ps, BondStore& bonds, doubl
   nl.build(ps);
   const std::size_t before = bonds.size();
   for (std::size_t k = 0; k < nl.size(); ++k) {
-    const std::uint32_t i = nl.pi[k], j = nl.pj[k];
+    const std::uint32_t i = nl.pair_i[k], j = nl.pair_j[k];
     bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]));
   }
   return bonds.size() - before;

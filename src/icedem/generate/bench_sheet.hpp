@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 namespace icedem {
 

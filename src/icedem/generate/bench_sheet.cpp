@@ -1,9 +1,9 @@
-#include "icedem/build/bench_sheet.hpp"
+#include "icedem/generate/bench_sheet.hpp"
 
 #include <random>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/build/sheet.hpp"
+#include "icedem/generate/bonding.hpp"
+#include "icedem/generate/sheet.hpp"
 
 namespace icedem {
 

@@ -1,4 +1,4 @@
-#include "icedem/core/simulation.hpp"
+#include "icedem/engine/simulation.hpp"
 
 #include <omp.h>
 
@@ -9,9 +9,9 @@
 #include <cstring>
 #include <numbers>
 
-#include "icedem/core/fnv.hpp"
 #include "icedem/core/parallel.hpp"
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
+#include "icedem/math/fnv.hpp"
 
 namespace icedem {
 
@@ -98,7 +98,7 @@ void Simulation::apply_water_loads() {
   for (std::size_t p = 0; p < n; ++p) {
     const WaterLoad l = water.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
     ps.f[p] += l.force;
-    ps.t[p] += l.moment;
+    ps.torque[p] += l.moment;
     if (water.added_mass > 0.0 && l.submerged > 0.0) {
       // (m + m_a) a = F + m g, with F every load but gravity (this is the last one added);
       // the kick computes a = f / m + g, so f becomes (F + m g) m / (m + m_a) - m g
@@ -143,7 +143,7 @@ inline PairKinematics pair_kinematics(const ParticleStore& ps, std::uint32_t i, 
 }
 
 // Square root of the effective mass 1 / (1/m_i + 1/m_j) (for the dashpots) [kg^0.5].
-inline double root_effective(double inv_a, double inv_b) { return 1.0 / std::sqrt(inv_a + inv_b); }
+inline double sqrt_reduced(double inv_a, double inv_b) { return 1.0 / std::sqrt(inv_a + inv_b); }
 
 void Simulation::kick_drift() {
   ParticleStore& ps = particles;
@@ -153,7 +153,7 @@ void Simulation::kick_drift() {
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
-    add_masked(ps.w[p], ps.t[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+    add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
     ps.x[p] += ps.v[p] * dt;
     ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
   }
@@ -168,7 +168,7 @@ void Simulation::kick() {
 #pragma omp parallel for schedule(static) reduction(|| : bad) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
-    add_masked(ps.w[p], ps.t[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+    add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
     // a sum is finite only if all its terms are
     const double sum = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
                        ps.w[p].x + ps.w[p].y + ps.w[p].z;
@@ -195,8 +195,8 @@ void Simulation::compute_bond_loads(double dt) {
     const Vec3 d = ps.x[j] - ps.x[i];
     const PairKinematics k = pair_kinematics(ps, i, j, d, norm(d));
     const Vec3 dw = ps.w[j] - ps.w[i];
-    const double root_m = damped ? root_effective(ps.inv_m[i], ps.inv_m[j]) : 0.0;
-    const double root_i = law.zeta > 0.0 ? root_effective(ps.inv_i[i], ps.inv_i[j]) : 0.0;
+    const double root_m = damped ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
+    const double root_i = law.zeta > 0.0 ? sqrt_reduced(ps.inv_i[i], ps.inv_i[j]) : 0.0;
     BondElasticState s{bs.fn[b], bs.fs[b], bs.mn[b], bs.ms[b]};
     const BondLoads loads =
         law.update(k.n, k.vrel, dw, k.spin, bs.radius[b], root_m, root_i, dt, s);
@@ -252,7 +252,7 @@ void Simulation::compute_contact_loads(double dt) {
 #pragma omp parallel for schedule(static) if (np >= parallel_min_items())
   for (std::size_t k = 0; k < np; ++k) {
     if (nl.bonded[k]) continue;  // evaluated with its bond
-    const std::uint32_t i = nl.pi[k], j = nl.pj[k];
+    const std::uint32_t i = nl.pair_i[k], j = nl.pair_j[k];
     const Vec3 d = ps.x[j] - ps.x[i];
     const double reach = ps.r[i] + ps.r[j];
     const double dist2 = norm2(d);
@@ -264,7 +264,7 @@ void Simulation::compute_contact_loads(double dt) {
       continue;
     }
     const PairKinematics pk = pair_kinematics(ps, i, j, d, std::sqrt(dist2));
-    const double root_m = law.zeta > 0.0 ? root_effective(ps.inv_m[i], ps.inv_m[j]) : 0.0;
+    const double root_m = law.zeta > 0.0 ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
     const Vec3 fj = law.force(pk.n, pk.overlap, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;
     nl.force_i[k] = -fj;
@@ -307,7 +307,7 @@ void Simulation::gather_pair_loads() {
       t += nl.moment_j[k];
     }
     ps.f[p] = f;
-    ps.t[p] = t;
+    ps.torque[p] = t;
   }
 }
 
@@ -347,7 +347,7 @@ void Simulation::compute_structure_loads(double dt) {
                 const Vec3 fp = law.force(hits[h].normal, hits[h].overlap, vrel, 0.0,
                                           std::sqrt(ps.m[p]), dt, next[h].xi);
                 ps.f[p] += fp;
-                ps.t[p] += cross(arm, fp);
+                ps.torque[p] += cross(arm, fp);
                 bf -= fp;
                 bm -= cross(hits[h].point, fp);
               }
@@ -404,7 +404,7 @@ Energies Simulation::energies() const {
   }
   const LinearContactLaw& c = params_.contact;
   for (std::size_t k = 0; k < neighbors.size(); ++k) {
-    const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+    const std::uint32_t i = neighbors.pair_i[k], j = neighbors.pair_j[k];
     const double overlap = ps.r[i] + ps.r[j] - norm(ps.x[j] - ps.x[i]);
     if (overlap <= 0.0) continue;
     e.contact += 0.5 * c.kn * overlap * overlap + 0.5 * c.ks * norm2(neighbors.xi[k]);

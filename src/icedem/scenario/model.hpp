@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "icedem/build/sheet.hpp"
 #include "icedem/calibration/bending.hpp"
-#include "icedem/core/simulation.hpp"
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/simulation.hpp"
+#include "icedem/engine/timestep.hpp"
+#include "icedem/generate/sheet.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem {

@@ -1,12 +1,12 @@
-#include "icedem/scenario/build.hpp"
+#include "icedem/scenario/model.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "icedem/build/bonding.hpp"
-#include "icedem/core/timestep.hpp"
+#include "icedem/engine/timestep.hpp"
+#include "icedem/generate/bonding.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/stl.hpp"
 #include "icedem/models/damping.hpp"
