@@ -51,6 +51,7 @@ add_library(icedem_core STATIC
   src/icedem/engine/simulation.cpp
   src/icedem/engine/timestep.cpp
   src/icedem/models/damping.cpp
+  src/icedem/models/strength_scatter.cpp
   src/icedem/neighbor/neighbor_list.cpp
   src/icedem/geometry/revolved.cpp
   src/icedem/geometry/mesh.cpp

@@ -22,6 +22,9 @@ struct BondStore {
   std::vector<double> radius;       // bond disc radius Rb = lambda min(Ri, Rj) [m]
   std::vector<BondState> state;
   std::vector<std::uint32_t> pair;  // the bonded pair's index in the neighbour list (or none)
+  // strength factor: the bond breaks at factor x the law's tensile and shear strengths (1 unless
+  // the strengths scatter, models/strength_scatter.hpp); read by the failure check every step
+  std::vector<double> strength;
   // elastic state carried between steps (Potyondy & Cundall 2004 incremental form)
   std::vector<double> fn;  // normal force, tension positive [N]
   std::vector<Vec3> fs;    // shear force on particle j [N]
@@ -44,6 +47,7 @@ struct BondStore {
     radius.push_back(disc_radius);
     state.push_back(BondState::intact);
     pair.push_back(0xffffffffu);
+    strength.push_back(1.0);
     fn.push_back(0.0);
     fs.emplace_back();
     mn.push_back(0.0);

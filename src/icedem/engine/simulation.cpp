@@ -202,7 +202,7 @@ void Simulation::compute_bond_loads(double dt) {
         law.update(k.n, k.vrel, dw, k.spin, bs.radius[b], root_m, root_i, dt, s);
     BreakMode mode{};
     BondStress st{};
-    if (law.fails(s, bs.radius[b], st, mode)) {
+    if (law.fails(s, bs.radius[b], st, mode, bs.strength[b])) {
       bs.state[b] = BondState::broken;
       bs.fn[b] = 0.0;
       bs.fs[b] = bs.ms[b] = Vec3{};

@@ -90,18 +90,20 @@ struct ParallelBondLaw {
             bending};
   }
 
-  // Failure criterion; returns true and the mode when either strength is reached. The cheap
-  // bound |v| <= |vx| + |vy| + |vz| rules out failure for most bonds without a square root.
-  [[nodiscard]] bool fails(const BondElasticState& s, double rb, BondStress& st,
-                           BreakMode& mode) const {
+  // Failure criterion; returns true and the mode when either strength, scaled by the bond's
+  // strength factor (BondStore::strength), is reached. The cheap bound |v| <= |vx| + |vy| + |vz|
+  // rules out failure for most bonds without a square root.
+  [[nodiscard]] bool fails(const BondElasticState& s, double rb, BondStress& st, BreakMode& mode,
+                           double factor = 1.0) const {
+    const double sigma_c_b = sigma_c * factor, tau_c_b = tau_c * factor;  // exact for factor 1
     const double inv_r = 1.0 / rb;
     const double inv_a = inv_r * inv_r * std::numbers::inv_pi;
     auto l1 = [](const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
     const double sigma_bound = s.fn * inv_a + 4.0 * inv_a * inv_r * l1(s.ms);
     const double tau_bound = l1(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn);
-    if (sigma_bound < sigma_c && tau_bound < tau_c) return false;
+    if (sigma_bound < sigma_c_b && tau_bound < tau_c_b) return false;
     st = stress(s, rb);
-    const double rt = st.sigma / sigma_c, rs = st.tau / tau_c;
+    const double rt = st.sigma / sigma_c_b, rs = st.tau / tau_c_b;
     if (rt < 1.0 && rs < 1.0) return false;
     mode = rt >= rs ? BreakMode::tension : BreakMode::shear;
     return true;
