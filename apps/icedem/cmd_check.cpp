@@ -26,6 +26,7 @@ int check_bending(const Scenario& s) {
       "expected after about {:.3g} s ({:.3g} steps)\n",
       r.particles, r.columns, r.rows, r.layers, r.width, r.thickness, r.bonds, s.bending.span, r.dt,
       r.speed, r.period, t.estimated_failure_time(), std::ceil(t.estimated_failure_time() / r.dt));
+  std::cout << strength_note(s, t.sim().bonds);
   return 0;
 }
 
@@ -46,6 +47,7 @@ int check_scenario(const ScenarioOptions& o) {
       m.sim->bonds.size(), m.sim->structures.size(),
       s.run.time_step > 0.0 ? fmt::format("time step {:.4g} s (set)", dt) : est.describe(), steps,
       steps * static_cast<double>(m.sim->particles.size()));
+  std::cout << strength_note(s, m.sim->bonds);
   return 0;
 }
 

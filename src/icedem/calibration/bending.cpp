@@ -116,6 +116,7 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
     ps.x0[p].y -= y_mid;
   }
   bond_touching_pairs(ps, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
+  draw_bond_strengths(spec.strength_scatter, ps.id, sim_.bonds);
   square_ = beam.packing == Packing::square;
   const double pitch = square_ ? d : d * std::sqrt(3.0) / 2.0;
   b_ = info_.rows * pitch;

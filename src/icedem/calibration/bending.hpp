@@ -12,6 +12,7 @@
 
 #include "icedem/engine/simulation.hpp"
 #include "icedem/generate/sheet.hpp"
+#include "icedem/models/strength_scatter.hpp"
 
 namespace icedem {
 
@@ -58,6 +59,7 @@ struct BendingSpec {
   LinearContactLaw support_contact;  // supports and platen
   double gap_tolerance = 0.0;        // bonds between pairs closer than this [m]
   double radius_multiplier = 1.0;    // lambda [-]
+  StrengthScatter strength_scatter;  // per-bond strength factors (default: all 1)
   double time_step = 0.0;            // [s]; 0: automatic
   double time_step_safety = 0.5;
   bool allow_unstable_time_step = false;  // a set time step above the stability limit

@@ -398,6 +398,7 @@ void visit_body(Io& io, Sim& sim, const Counts& c) {
   io.same(bs.i, nb, "bonds (particle pairs)");
   io.same(bs.j, nb, "bonds (particle pairs)");
   io.same(bs.radius, nb, "bond radii");
+  io.same(bs.strength, nb, "bond strengths");
   io.same(bs.adj_start, n + 1, "bond adjacency");
   io.same(bs.adj, 2 * nb, "bond adjacency");
   io.array(bs.state, nb);

@@ -14,6 +14,7 @@
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
 #include "icedem/math/fnv.hpp"
+#include "icedem/scenario/reader.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem {
@@ -322,6 +323,24 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   for (const BondBreak& b : sim().breaks) tension += b.mode == BreakMode::tension ? 1 : 0;
   j["broken_in_tension"] = tension;
   j["broken_in_shear"] = sim().breaks.size() - tension;
+  {  // the bond strengths as drawn (bond.strength_distribution)
+    const BondScenario& b = scenario_.bond;
+    const StrengthSummary f = summarize_strengths(sim().bonds);
+    nlohmann::json st;
+    st["distribution"] = scenario_detail::name_of(b.strength_distribution,
+                                                  scenario_detail::strength_distribution_names);
+    if (b.weibull_modulus) st["weibull_modulus"] = *b.weibull_modulus;
+    if (b.strength_cv) st["strength_cv"] = *b.strength_cv;
+    st["tensile_strength_Pa"] = b.tensile_strength;
+    st["shear_strength_Pa"] = b.shear_strength;
+    st["factor_mean"] = f.mean;
+    st["factor_min"] = f.min;
+    st["factor_max"] = f.max;
+    st["tensile_strength_mean_Pa"] = f.mean * b.tensile_strength;
+    st["tensile_strength_min_Pa"] = f.min * b.tensile_strength;
+    st["tensile_strength_max_Pa"] = f.max * b.tensile_strength;
+    j["bond_strength"] = st;
+  }
   j["steps"] = sim().step_count();
   j["time_step_s"] = sim().dt();
   j["simulated_time_s"] = sim().time();

@@ -78,6 +78,39 @@ SheetSpec sheet_spec(const Scenario& s) {
 
 }  // namespace
 
+StrengthScatter strength_scatter(const Scenario& s) {
+  StrengthScatter d;
+  d.distribution = s.bond.strength_distribution;
+  d.weibull_modulus = s.bond.weibull_modulus.value_or(0.0);
+  d.cv = s.bond.strength_cv.value_or(0.0);
+  d.seed = s.run.seed;
+  return d;
+}
+
+std::string strength_distribution_text(const Scenario& s) {
+  const BondScenario& b = s.bond;
+  switch (b.strength_distribution) {
+    case StrengthDistribution::weibull:
+      return fmt::format("weibull (m = {:g})", b.weibull_modulus.value_or(0.0));
+    case StrengthDistribution::normal:
+      return fmt::format("normal (cv = {:g}, truncated at zero)", b.strength_cv.value_or(0.0));
+    case StrengthDistribution::constant:
+      break;
+  }
+  return "constant";
+}
+
+std::string strength_note(const Scenario& s, const BondStore& bonds) {
+  const StrengthSummary f = summarize_strengths(bonds);
+  const double t = s.bond.tensile_strength, sh = s.bond.shear_strength;
+  return fmt::format(
+      "# bond strengths: {}; over {} bonds the factor has mean {:.6g}, min {:.6g}, max {:.6g}: "
+      "tensile {:.6g} / {:.6g} / {:.6g} Pa, shear {:.6g} / {:.6g} / {:.6g} Pa (mean / min / "
+      "max)\n",
+      strength_distribution_text(s), f.count, f.mean, f.min, f.max, f.mean * t, f.min * t,
+      f.max * t, f.mean * sh, f.min * sh, f.max * sh);
+}
+
 BendingSpec bending_spec(const Scenario& s, int threads) {
   if (s.kind != ScenarioKind::three_point_bending) {
     throw std::logic_error("bending_spec needs a three_point_bending scenario");
@@ -96,6 +129,7 @@ BendingSpec bending_spec(const Scenario& s, int threads) {
   b.support_contact = contact_law(s.wall_contact);
   b.gap_tolerance = s.bond.gap_tolerance;
   b.radius_multiplier = s.bond.radius_multiplier;
+  b.strength_scatter = strength_scatter(s);
   b.time_step = s.run.time_step;
   b.time_step_safety = s.run.time_step_safety;
   b.allow_unstable_time_step = s.run.allow_unstable_time_step;
@@ -130,6 +164,7 @@ Model build_model(const Scenario& s, int threads) {
     throw s.error("ice", e.what());
   }
   bond_touching_pairs(sim.particles, sim.bonds, s.bond.gap_tolerance, s.bond.radius_multiplier);
+  draw_bond_strengths(strength_scatter(s), sim.particles.id, sim.bonds);
   if (s.water.enabled) {  // the reader checked that the ice floats
     float_sheet(sim.particles, m.sheet.first, m.sheet.count, prm.water);
   }

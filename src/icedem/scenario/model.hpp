@@ -35,6 +35,16 @@ Model build_model(const Scenario& s, int threads = -1);
 // differs from ice.thickness by more than 1 %; "" otherwise.
 std::string thickness_note(const Model& m, const Scenario& s);
 
+// The bond strength scatter a scenario describes (bond.strength_distribution and run.seed).
+StrengthScatter strength_scatter(const Scenario& s);
+
+// "constant" or e.g. "weibull (m = 5)": the distribution of the bond strengths and its parameter.
+std::string strength_distribution_text(const Scenario& s);
+
+// "# bond strengths: ..." for `icedem check`: the distribution and the realised mean, min and max
+// of the drawn tensile and shear strengths.
+std::string strength_note(const Scenario& s, const BondStore& bonds);
+
 // The three-point bending test a scenario of kind three_point_bending describes.
 BendingSpec bending_spec(const Scenario& s, int threads = -1);
 

@@ -388,6 +388,11 @@ inline const std::vector<std::pair<std::string, StructureKind>> kind_names{
     {"plane", StructureKind::plane},
     {"mesh", StructureKind::mesh}};
 
+inline const std::vector<std::pair<std::string, StrengthDistribution>> strength_distribution_names{
+    {"constant", StrengthDistribution::constant},
+    {"weibull", StrengthDistribution::weibull},
+    {"normal", StrengthDistribution::normal}};
+
 inline const std::vector<std::pair<std::string, ScenarioKind>> scenario_kind_names{
     {"ice_structure", ScenarioKind::ice_structure},
     {"three_point_bending", ScenarioKind::three_point_bending}};

@@ -160,6 +160,33 @@ void check_bond_strength(Reader& r, Target& t) {
   }
 }
 
+// A shape parameter belongs to one distribution: required for it, an error for the others.
+void check_strength_shape(Reader& r, const Scenario& s, const char* key, StrengthDistribution owner,
+                          bool given) {
+  const bool wanted = s.bond.strength_distribution == owner;
+  if (wanted && !given) {
+    throw r.error(key, fmt::format("missing required value: bond.strength_distribution = \"{}\" "
+                                   "needs it",
+                                   name_of(owner, strength_distribution_names)));
+  }
+  if (!wanted && given) {
+    throw r.error(key,
+                  fmt::format("applies only to bond.strength_distribution = \"{}\", not \"{}\"",
+                              name_of(owner, strength_distribution_names),
+                              name_of(s.bond.strength_distribution, strength_distribution_names)));
+  }
+}
+
+void check_weibull_modulus(Reader& r, Target& t) {
+  check_strength_shape(r, *t.s, "bond.weibull_modulus", StrengthDistribution::weibull,
+                       t.s->bond.weibull_modulus.has_value());
+}
+
+void check_strength_cv(Reader& r, Target& t) {
+  check_strength_shape(r, *t.s, "bond.strength_cv", StrengthDistribution::normal,
+                       t.s->bond.strength_cv.has_value());
+}
+
 void check_structure_name(Reader& r, Target& t) {
   if (!valid_name(t.st->name)) {
     throw r.error(t.prefix + ".name", fmt::format("'{}': a structure name is 1 to 64 letters, "
@@ -248,6 +275,8 @@ const std::map<std::string_view, Check> checks{
     {"ice.calibration", check_calibration},
     {"bending.span", check_span},
     {"bond.strength", check_bond_strength},
+    {"bond.weibull_modulus", check_weibull_modulus},
+    {"bond.strength_cv", check_strength_cv},
     {"structure.name", check_structure_name},
     {"structure.direction", check_direction},
     {"structure.top_diameter", check_top_diameter},

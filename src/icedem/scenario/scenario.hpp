@@ -18,6 +18,7 @@
 #include "icedem/generate/sheet.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/math/vec3.hpp"
+#include "icedem/models/strength_scatter.hpp"
 
 namespace icedem {
 
@@ -61,8 +62,12 @@ struct BondDerivation {
 };
 
 struct BondScenario {
-  double tensile_strength{};              // [Pa]
-  double shear_strength{};                // [Pa]
+  double tensile_strength{};  // [Pa]
+  double shear_strength{};    // [Pa]
+  // scatter of the strengths: one factor per bond, mean 1, scaling both strengths
+  StrengthDistribution strength_distribution{};
+  std::optional<double> weibull_modulus;  // m (weibull only) [-]
+  std::optional<double> strength_cv;      // coefficient of variation (normal only) [-]
   double normal_stiffness{};              // Kn [N/m]
   double shear_stiffness{};               // Ks [N/m]
   double radius_multiplier{};             // lambda [-]

@@ -234,6 +234,28 @@ std::vector<Key> sheet_keys() {
        .range = positive,
        .doc = "peak shear stress at which a bond breaks",
        .to = in(&Scenario::bond, &BondScenario::shear_strength)},
+      {.name = "bond.strength_distribution",
+       .def = constant(std::string("constant")),
+       .doc = "scatter of the bond strengths: `\"constant\"` (every bond as above), "
+              "`\"weibull\"` or `\"normal\"`: each bond's tensile and shear strength are both "
+              "scaled by one factor of mean 1 drawn for it from `run.seed` (so the mean strength "
+              "stays the one above; see docs/models.md)",
+       .to = in(&Scenario::bond, &BondScenario::strength_distribution),
+       .write = Key::unless_default},
+      {.name = "bond.weibull_modulus",
+       .def = none("required for `\"weibull\"`, not given otherwise"),
+       .range = positive,
+       .doc =
+           "Weibull modulus m: F(f) = 1 - exp(-(f / s)^m), scale s = 1 / Gamma(1 + 1/m) (mean 1); "
+           "the coefficient of variation is about 1.2 / m",
+       .to = in(&Scenario::bond, &BondScenario::weibull_modulus)},
+      {.name = "bond.strength_cv",
+       .def = none("required for `\"normal\"`, not given otherwise"),
+       .range = open_closed(0.0, max_strength_cv),
+       .doc = "coefficient of variation of the normal factor N(1, cv^2), truncated at zero (as "
+              "if non-positive draws were redrawn) and divided by its mean (at most 1.028 at cv = "
+              "0.5, 1.0005 at cv = 0.3)",
+       .to = in(&Scenario::bond, &BondScenario::strength_cv)},
       {.name = "bond.normal_stiffness",
        .dim = Dim::stiffness,
        .def = rule(

@@ -69,6 +69,8 @@ const std::vector<std::pair<std::string, E>>& names_for() {
     return edge_names;
   } else if constexpr (std::is_same_v<E, StructureKind>) {
     return kind_names;
+  } else if constexpr (std::is_same_v<E, StrengthDistribution>) {
+    return strength_distribution_names;
   } else {
     static_assert(std::is_same_v<E, ScenarioKind>);
     return scenario_kind_names;
