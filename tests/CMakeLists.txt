@@ -19,6 +19,7 @@ add_executable(icedem_tests
   unit/test_strength_fit.cpp
   unit/test_scenario_bending.cpp
   unit/test_scenario_schema.cpp
+  unit/test_strength_scatter.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -140,6 +141,11 @@ add_output_test(cli.run_outputs "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run
          ${ICEDEM_VTK_PYTHON} ${ICEDEM_READ_VTP})
 add_output_test(cli.resume_identity "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
+# the same with scattered bond strengths (rebuilt from the resolved scenario on resume)
+add_output_test(cli.resume_identity_weibull "PASS$" bash
+         ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh $<TARGET_FILE:icedem> ${tiny_cone}
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-weibull --set bond.strength_distribution=weibull
+         --set bond.weibull_modulus=5)
 add_output_test(cli.non_finite_stops_cleanly "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/non_finite.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-non-finite)
 add_output_test(cli.set_before_and_after_the_scenario "length = 0\\.5[^#]*width = 0\\.3"

@@ -44,6 +44,13 @@ expect "key 'wall_contact.restitution': 0 is outside \(0, 1\]" check "$scenario"
 expect "key 'structure.height': the cone does not reach the water surface" check "$scenario" --set structure.height=0.05
 expect "error: --set ice.lenght=1: key 'ice.lenght': unknown key; did you mean 'ice.length'" check "$scenario" --set ice.lenght=1
 expect "expected KEY=VALUE" check "$scenario" --set ice.length
+# bond strength scatter: the shape parameter's range, and a shape key of another distribution
+weibull=(--set bond.strength_distribution=weibull)
+expect "key 'bond.weibull_modulus': must be positive" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0
+expect "key 'bond.weibull_modulus': missing required value" check "$scenario" "${weibull[@]}"
+expect "key 'bond.strength_cv': 0.7 is outside \(0, 0.5\]" check "$scenario" --set bond.strength_distribution=normal --set bond.strength_cv=0.7
+expect "key 'bond.strength_cv': applies only to bond.strength_distribution = \"normal\", not \"weibull\"" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=5 --set bond.strength_cv=0.1
+expect "key 'bond.weibull_modulus': applies only to bond.strength_distribution = \"weibull\", not \"constant\"" check "$scenario" --set bond.weibull_modulus=5
 expect "cannot open the scenario file" check "$work/no-such-file.toml"
 # `run` validates before it creates anything
 expect "key 'ice.thicknes'" run "$work/typo.toml" --out "$work/never"

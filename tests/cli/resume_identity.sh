@@ -2,12 +2,14 @@
 # A run stopped by SIGINT, by SIGTERM, or killed outright (then continued from its last periodic
 # checkpoint) and resumed gives forces.csv and breaks.csv identical, byte for byte, to an
 # uninterrupted run.
-# usage: resume_identity.sh ICEDEM SCENARIO WORKDIR
+# usage: resume_identity.sh ICEDEM SCENARIO WORKDIR [RUN OPTIONS...] (e.g. --set KEY=VALUE: the
+# resume reads them back from the resolved scenario)
 set -u
 icedem=$1 scenario=$2 work=$3
+shift 3
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
-opts=(--duration 1.2 --set output.checkpoint_interval=0.1 --quiet)
+opts=(--duration 1.2 --set output.checkpoint_interval=0.1 --quiet "$@")
 
 "$icedem" run "$scenario" --out "$work/whole" "${opts[@]}" || fail "uninterrupted run"
 total=$(wc -l < "$work/whole/forces.csv")
