@@ -36,7 +36,7 @@ file(READ apps/icedem/sweep_plot.py ICEDEM_SWEEP_SCRIPT)
 file(READ scenarios/three-point-bending.toml ICEDEM_BENDING_SCENARIO)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/icedem/report.py
              apps/icedem/sweep_plot.py scenarios/three-point-bending.toml)
-configure_file(apps/icedem/report_script.cpp.in ${CMAKE_BINARY_DIR}/generated/report_script.cpp
+configure_file(src/icedem/run/builtin_files.cpp.in ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
                @ONLY)
 # the tool's own calibration fit (icedem calibrate sweep at its defaults) is built in
 file(READ data/calibration/fit.json ICEDEM_BUILTIN_FIT)
@@ -80,6 +80,9 @@ add_library(icedem_core STATIC
   src/icedem/run/sweep.cpp
   src/icedem/run/ice_run.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
+  ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
+  src/icedem/run/python.cpp
+  src/icedem/run/report.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 if(ICEDEM_NATIVE)
@@ -100,7 +103,6 @@ add_executable(icedem
   apps/icedem/cmd_report.cpp
   apps/icedem/cmd_calibrate.cpp
   apps/icedem/cmd_schema.cpp
-  ${CMAKE_BINARY_DIR}/generated/report_script.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
 

@@ -12,13 +12,11 @@
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/run/bending_run.hpp"
+#include "icedem/run/python.hpp"
 #include "icedem/run/sweep.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem::cli {
-
-extern const std::string_view sweep_plot_script;      // generated from sweep_plot.py
-extern const std::string_view bending_scenario_text;  // scenarios/three-point-bending.toml
 
 namespace fs = std::filesystem;
 
@@ -31,7 +29,6 @@ struct SweepOpts {
 };
 
 int run_sweep_command(SweepOpts& o) {
-  o.sweep.builtin_scenario = bending_scenario_text;
   Sweep sweep = plan_sweep(o.sweep);
   const fs::path out = o.out;
   prepare_sweep_folder(out, o.force);
@@ -52,7 +49,7 @@ int run_sweep_command(SweepOpts& o) {
   std::cout << r.table;
   if (o.plot) {
     const std::string python = choose_python(o.python);
-    const int rc = run_script(python, sweep_plot_script, {out.string()});
+    const int rc = plot_sweep(out, python);
     if (rc != 0) {
       std::cerr << fmt::format(
           "icedem: error: the plot script failed ({} exited with {}); the "

@@ -36,15 +36,6 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
 // The overrides they make (--set, --duration, --threads). Throws InputError.
 std::vector<Override> overrides_of(const ScenarioOptions& o);
 
-// The Python interpreter for plots: `given`, then $ICEDEM_PYTHON, then /usr/bin/python3, then
-// python3 from PATH.
-std::string choose_python(const std::string& given);
-// Runs `python - args...` with the script on its standard input; returns its exit status, or
-// 128 + the signal that ended it. SIGINT and SIGTERM reach the interpreter, which ends; the
-// caller then cleans up.
-int run_script(const std::string& python, std::string_view script,
-               const std::vector<std::string>& args);
-
 // Exit code for bad input (malformed file, unknown key, invalid value).
 inline constexpr int exit_bad_input = 2;
 

@@ -17,6 +17,8 @@
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
 #include "icedem/run/bending_run.hpp"
+#include "icedem/run/builtin_files.hpp"
+#include "icedem/run/python.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem {
@@ -146,7 +148,7 @@ Sweep plan_sweep(const SweepOptions& o) {
   const std::string base_name =
       o.scenario.empty() ? "three-point-bending.toml (built in)" : o.scenario;
   sweep.base_name = base_name;
-  std::string base_text(o.builtin_scenario);
+  std::string base_text(bending_scenario_text);
   if (!o.scenario.empty()) {
     std::ifstream in(o.scenario, std::ios::binary);
     if (!in) throw InputError(o.scenario, 0, "", "cannot open the scenario file");
@@ -295,6 +297,10 @@ SweepOutcome run_sweep(Sweep& sweep, const fs::path& out,
   info["wall_time_s"] = seconds_since(t0);
   write_text_atomic(out / "sweep.json", info.dump(2) + "\n");
   return outcome;
+}
+
+int plot_sweep(const fs::path& out, const std::string& python) {
+  return run_script(python, sweep_plot_script, {out.string()});
 }
 
 }  // namespace icedem

@@ -65,4 +65,8 @@ void prepare_sweep_folder(const std::filesystem::path& out, bool force);
 SweepOutcome run_sweep(Sweep& sweep, const std::filesystem::path& out,
                        const std::function<void(int, int, double, const SweepCase&)>& finished);
 
+// Draws sweep.png from a sweep folder's results with the built-in sweep_plot.py; returns the
+// script's exit status.
+int plot_sweep(const std::filesystem::path& out, const std::string& python);
+
 }  // namespace icedem
