@@ -78,22 +78,7 @@ int execute(IceRun& run, bool quiet) {
   const Simulation& sim = run.sim();
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!quiet) {
-    std::cerr << fmt::format("{}: {} particles, {} bonds, {} structure(s)\n", s.file,
-                             sim.particles.size(), sim.bonds.size(), sim.structures.size());
-    std::cerr << thickness_note(run.model(), s);
-    if (s.run.time_step > 0.0) {
-      std::cerr << fmt::format("time step {:.4g} s (set; the automatic choice would be {:.4g} s)\n",
-                               sim.dt(), run.model().time_step.dt);
-    } else {
-      std::cerr << run.model().time_step.describe() << "\n";
-    }
-    if (run.resumed() && sim.step_count() >= run.total_steps()) {
-      std::cerr << fmt::format(
-          "the run is complete at t = {:.4f} s; give --duration to extend it\n", sim.time());
-    } else if (run.resumed()) {
-      std::cerr << fmt::format("resuming at t = {:.4f} s (step {})\n", sim.time(),
-                               sim.step_count());
-    }
+    std::cerr << run.start_text();
   }
   IceRun::Progress progress;
   if (!quiet) {
@@ -120,16 +105,7 @@ int execute(IceRun& run, bool quiet) {
     std::cerr << "icedem: error: " << outcome.message << "\n";
     return exit_failed;
   }
-  if (!quiet) {
-    std::string loads;
-    for (std::size_t k = 0; k < run.max_load().size(); ++k) {
-      loads.append(
-          fmt::format("; max ice load on {} {:.1f} N", sim.structures[k].name, run.max_load()[k]));
-    }
-    std::cout << fmt::format("{}: {} particles, {} bonds, {} broken{}; results in {}\n", s.file,
-                             sim.particles.size(), sim.bonds.size(), sim.breaks.size(), loads,
-                             run.folder().string());
-  }
+  if (!quiet) std::cout << run.result_line() << "\n";
   if (!sim.structures.empty()) run_analysis(run.folder().string(), s, quiet);
   return 0;
 }
@@ -139,10 +115,7 @@ int run_bending(const Scenario& s, const fs::path& out, bool quiet) {
   BendingRunOptions options;
   if (!quiet) {
     options.progress = [](const BendingSample& q, double t_fail) {
-      std::cerr << fmt::format(
-          "t = {:.4g} s of about {:.3g} s to failure: platen {:.4g} mm, force {:.4g} N, {} bonds "
-          "broken\n",
-          q.time, t_fail, 1e3 * q.platen, q.force, q.broken);
+      std::cerr << bending_progress_line(q, t_fail) << "\n";
     };
   }
   const BendingRun r = run_bending_test(s, out, options);

@@ -170,4 +170,11 @@ std::string bending_result_line(const Scenario& s, const BendingResult& r) {
       r.slope, theory, r.apparent_modulus / 1e6, r.broken, r.stop_reason);
 }
 
+std::string bending_progress_line(const BendingSample& q, double t_fail) {
+  return fmt::format(
+      "t = {:.4g} s of about {:.3g} s to failure: platen {:.4g} mm, force {:.4g} N, {} bonds "
+      "broken",
+      q.time, t_fail, 1e3 * q.platen, q.force, q.broken);
+}
+
 }  // namespace icedem

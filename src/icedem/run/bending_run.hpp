@@ -39,4 +39,7 @@ nlohmann::ordered_json bending_result_json(const Scenario& s, const BendingResul
 // One line saying what the test gave (peak, sigma_f, slope against theory, ...).
 std::string bending_result_line(const Scenario& s, const BendingResult& r);
 
+// A progress line: time, the expected time to failure, platen displacement, force, breaks.
+std::string bending_progress_line(const BendingSample& latest, double expected_failure_time);
+
 }  // namespace icedem

@@ -356,6 +356,38 @@ RunProgress IceRun::progress_now(bool last) const {
   return p;
 }
 
+std::string IceRun::start_text() const {
+  const Scenario& s = scenario_;
+  std::string out =
+      fmt::format("{}: {} particles, {} bonds, {} structure(s)\n", s.file, sim().particles.size(),
+                  sim().bonds.size(), sim().structures.size());
+  out += thickness_note(model_, s);
+  if (s.run.time_step > 0.0) {
+    out += fmt::format("time step {:.4g} s (set; the automatic choice would be {:.4g} s)\n",
+                       sim().dt(), model_.time_step.dt);
+  } else {
+    out += model_.time_step.describe() + "\n";
+  }
+  if (resumed_ && sim().step_count() >= total_steps_) {
+    out += fmt::format("the run is complete at t = {:.4f} s; give --duration to extend it\n",
+                       sim().time());
+  } else if (resumed_) {
+    out += fmt::format("resuming at t = {:.4f} s (step {})\n", sim().time(), sim().step_count());
+  }
+  return out;
+}
+
+std::string IceRun::result_line() const {
+  std::string loads;
+  for (std::size_t k = 0; k < state_.max_load.size(); ++k) {
+    loads.append(
+        fmt::format("; max ice load on {} {:.1f} N", sim().structures[k].name, state_.max_load[k]));
+  }
+  return fmt::format("{}: {} particles, {} bonds, {} broken{}; results in {}", scenario_.file,
+                     sim().particles.size(), sim().bonds.size(), sim().breaks.size(), loads,
+                     out_.string());
+}
+
 // ---------------------------------------------------------------------------------------------
 // the loop
 

@@ -87,6 +87,12 @@ class IceRun {
   // records so far and the last checkpoint are kept.
   RunOutcome run(const Progress& progress = {}, const StopCheck& stop = {});
 
+  // What the run is about to do: its size, the sheet's thickness note, the time step and, for a
+  // resumed run, where it resumes (lines with their newlines).
+  [[nodiscard]] std::string start_text() const;
+  // What it did: particles, bonds, broken bonds, the largest ice loads and the folder.
+  [[nodiscard]] std::string result_line() const;
+
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const Model& model() const { return model_; }
   [[nodiscard]] const Simulation& sim() const { return *model_.sim; }
