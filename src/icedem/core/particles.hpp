@@ -35,16 +35,21 @@ struct ParticleStore {
   std::vector<Quat> q;             // orientation
   std::vector<double> r;           // radius [m]
   std::vector<double> inv_m;       // 1 / mass [1/kg]
-  std::vector<double> inv_i;       // 1 / moment of inertia [1/(kg m^2)] (solid sphere, isotropic)
+  std::vector<double> inv_i;       // 1 / moment of inertia [1/(kg m^2)] (isotropic)
   std::vector<std::uint8_t> held;  // dof:: bit mask of held degrees of freedom
   // cold: set at creation, read for output and diagnostics
   std::vector<double> m;          // mass [kg]
   std::vector<Vec3> x0;           // position at creation [m] (for displacement output)
   std::vector<std::uint32_t> id;  // stable identity
+  // plan-view area of the particle's cell of the ice sheet [m^2], set by the sheet generator
+  // (lattice cell or power cell, clipped to the sheet); 0: not part of a sheet. The solid-ice
+  // mass model makes the particle a prism of this area and the layer thickness.
+  std::vector<double> cell_area;
 
   [[nodiscard]] std::size_t size() const { return x.size(); }
 
   // Adds a solid sphere of radius r [m] and density rho [kg/m^3] at position p; returns its index.
+  // (I = 2/5 m r^2; set_mass changes both.)
   std::uint32_t add(const Vec3& p, double radius, double density) {
     const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
     const double inertia = 0.4 * mass * radius * radius;
@@ -62,7 +67,15 @@ struct ParticleStore {
     m.push_back(mass);
     x0.push_back(p);
     id.push_back(index);
+    cell_area.push_back(0.0);
     return index;
+  }
+
+  // Gives particle k another mass [kg] and (isotropic) moment of inertia [kg m^2].
+  void set_mass(std::size_t k, double mass, double inertia) {
+    m[k] = mass;
+    inv_m[k] = 1.0 / mass;
+    inv_i[k] = 1.0 / inertia;
   }
 
   [[nodiscard]] double inertia(std::size_t k) const { return 1.0 / inv_i[k]; }

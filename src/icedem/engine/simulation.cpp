@@ -94,18 +94,31 @@ void Simulation::apply_water_loads() {
   const std::size_t n = ps.size();
   const WaterLaw water = params_.water;
   const Vec3 g = params_.gravity;
+  const bool prisms = water.prism_height > 0.0;  // the solid-ice mass model
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
-    const WaterLoad l = water.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
+    const bool prism = prisms && ps.cell_area[p] > 0.0;
+    const WaterLoad l =
+        prism ? water.prism_load(ps.cell_area[p], ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g)
+              : water.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
     ps.f[p] += l.force;
     ps.torque[p] += l.moment;
-    if (water.added_mass > 0.0 && l.submerged > 0.0) {
-      // (m + m_a) a = F + m g, with F every load but gravity (this is the last one added);
-      // the kick computes a = f / m + g, so f becomes (F + m g) m / (m + m_a) - m g
-      const double m = ps.m[p], r = ps.r[p];
+    if (l.submerged <= 0.0) continue;
+    // (m + m_a) a = F + m g, with F every load but gravity (this is the last one added);
+    // the kick computes a = f / m + g, so f becomes (F + m g) m / (m + m_a) - m g
+    const double m = ps.m[p];
+    const Vec3 weight = m * g;
+    if (prism) {
+      const double ma = water.added_mass * water.density * l.volume;
+      const double mz = ma + water.plate_added_mass * water.density * l.volume;  // vertical only
+      if (mz <= 0.0) continue;
+      const Vec3 total = ps.f[p] + weight;
+      const double horizontal = m / (m + ma), vertical = m / (m + mz);
+      ps.f[p] = Vec3{total.x * horizontal, total.y * horizontal, total.z * vertical} - weight;
+    } else if (water.added_mass > 0.0) {
+      const double r = ps.r[p];
       const double ma =
           water.added_mass * water.density * l.submerged * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-      const Vec3 weight = m * g;
       ps.f[p] = (ps.f[p] + weight) * (m / (m + ma)) - weight;
     }
   }

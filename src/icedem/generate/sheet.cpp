@@ -36,6 +36,9 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   info.lo = spec.origin;
   info.hi = spec.origin +
             Vec3{(info.columns - 1) * d, (info.rows - 1) * row_pitch, (info.layers - 1) * d};
+  info.layer_thickness = d;
+  // the sheet's rectangle along x, which each row's cells tile
+  const double x_lo = info.lo.x - 0.5 * d, x_hi = info.hi.x + 0.5 * d;
   std::mt19937_64 gen(spec.seed);
   for (int l = 0; l < info.layers; ++l) {
     for (int r = 0; r < info.rows; ++r) {
@@ -49,12 +52,29 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
           p.x += spec.position_jitter * d * uniform_pm1(gen);
           p.y += spec.position_jitter * d * uniform_pm1(gen);
         }
-        ps.add(p, radius, spec.density);
+        const std::uint32_t k = ps.add(p, radius, spec.density);
+        const double site = spec.origin.x + (c + (shifted ? 0.5 : 0.0)) * d;
+        const double left = c == 0 ? x_lo : site - 0.5 * d;
+        const double right = c + 1 == cols ? x_hi : site + 0.5 * d;
+        ps.cell_area[k] = (right - left) * row_pitch;
       }
     }
   }
   info.count = static_cast<std::uint32_t>(ps.size()) - info.first;
+  if (spec.mass_model == MassModel::solid) {
+    set_solid_masses(ps, info.first, info.count, spec.density, info.layer_thickness);
+  }
   return info;
+}
+
+void set_solid_masses(ParticleStore& ps, std::uint32_t first, std::uint32_t count, double density,
+                      double layer_thickness) {
+  for (std::uint32_t p = first; p < first + count; ++p) {
+    const double area = ps.cell_area[p];
+    if (!(area > 0.0)) throw std::invalid_argument("the solid mass model needs each cell's area");
+    const double mass = density * area * layer_thickness;
+    ps.set_mass(p, mass, mass * (area + layer_thickness * layer_thickness) / 12.0);
+  }
 }
 
 std::size_t apply_edge(ParticleStore& ps, const SheetInfo& info, double diameter, Edge edge,
@@ -86,15 +106,18 @@ double float_sheet(ParticleStore& ps, std::uint32_t first, std::uint32_t count,
   double mass = 0.0, zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
   for (std::uint32_t p = first; p < first + count; ++p) {
     mass += ps.m[p];
-    zlo = std::min(zlo, ps.x[p].z - ps.r[p]);
-    zhi = std::max(zhi, ps.x[p].z + ps.r[p]);
+    // half the height of what floats: the prism's or the sphere's
+    const double half =
+        water.prism_height > 0.0 && ps.cell_area[p] > 0.0 ? 0.5 * water.prism_height : ps.r[p];
+    zlo = std::min(zlo, ps.x[p].z - half);
+    zhi = std::max(zhi, ps.x[p].z + half);
   }
   if (!(water.density > 0.0)) throw std::invalid_argument("water density must be positive");
   // displaced mass after shifting everything by s; increases as s decreases
   auto displaced = [&](double s) {
     double v = 0.0;
     for (std::uint32_t p = first; p < first + count; ++p) {
-      v += WaterLaw::cap_volume(ps.r[p], water.level - (ps.x[p].z + s - ps.r[p]));
+      v += water.submerged_volume(ps.r[p], ps.cell_area[p], ps.x[p].z + s);
     }
     return water.density * v;
   };

@@ -12,6 +12,12 @@ namespace icedem {
 
 enum class Packing : std::uint8_t { square, hexagonal };
 
+// What a particle of the sheet weighs and how the water carries it.
+enum class MassModel : std::uint8_t {
+  sphere,  // a solid sphere of the ice's density: the sheet is lighter than the ice
+  solid,   // the prism of its cell and the layer thickness: the sheet weighs and floats as ice
+};
+
 struct SheetSpec {
   double length = 1.0;      // extent in x [m]
   double width = 1.0;       // extent in y [m]
@@ -25,18 +31,34 @@ struct SheetSpec {
   // Each centre moves in x and y by position_jitter D u, u uniform in [-1, 1], in [0, 0.25) [-].
   double position_jitter = 0.0;
   std::uint64_t seed = 1;  // of the dispersion and jitter
+  MassModel mass_model = MassModel::sphere;
 };
 
 struct SheetInfo {
   std::uint32_t first = 0, count = 0;  // particle index range
   int columns = 0, rows = 0, layers = 0;
-  Vec3 lo, hi;  // bounds of the lattice sites (before jitter) [m]
+  Vec3 lo, hi;                   // bounds of the lattice sites (before jitter) [m]
+  double layer_thickness = 0.0;  // t_l = D, the modelled thickness / layers [m]
 };
 
 // Adds the sheet's particles to ps: columns along x at spacing D, rows along y at spacing D
 // (square) or D sqrt(3)/2 with every other row shifted by D/2 (hexagonal), layers stacked at D.
-// Throws std::invalid_argument for a non-positive size or an out-of-range dispersion or jitter.
+// Each particle's cell area (ParticleStore::cell_area) is its share of the sheet's rectangle,
+// the lattice sites' bounds widened by D/2 along x and by half a row pitch along y: along its row
+// from midway to the previous particle to midway to the next, the first and the last reaching
+// the rectangle's edge, times the row pitch (D x D for square packing, D x D sqrt(3)/2 inside a
+// hexagonal sheet, 1.5 D x D sqrt(3)/2 at the ends of its shifted rows); the cells tile the
+// rectangle. With MassModel::solid each particle then gets the mass of its cell's prism (see
+// set_solid_masses). Throws std::invalid_argument for a non-positive size or an out-of-range
+// dispersion or jitter.
 SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps);
+
+// The solid-ice mass model for the particles [first, first + count): each weighs rho x its cell
+// area x t_l, with the moment of inertia of a prism of a square plan of that area and height t_l,
+// m (A + t_l^2) / 12 (exact for the square lattice's cube; within 7 % of the principal moments of
+// the hexagonal cell). Throws std::invalid_argument for a particle without a cell area.
+void set_solid_masses(ParticleStore& ps, std::uint32_t first, std::uint32_t count, double density,
+                      double layer_thickness);
 
 enum class Edge : std::uint8_t { x_min, x_max, y_min, y_max };
 enum class EdgeCondition : std::uint8_t {
@@ -51,8 +73,9 @@ std::size_t apply_edge(ParticleStore& ps, const SheetInfo& info, double diameter
                        EdgeCondition condition);
 
 // Moves the particles [first, first + count) vertically, together, to hydrostatic equilibrium in
-// the still water of `water` (weight = buoyancy of all submerged caps); returns the shift [m].
-// For one layer this places every particle at its floating draft.
+// the still water of `water` (weight = buoyancy of all submerged caps, or prisms when
+// water.prism_height > 0); returns the shift [m]. For one layer this places every particle at its
+// floating draft.
 double float_sheet(ParticleStore& ps, std::uint32_t first, std::uint32_t count,
                    const WaterLaw& water);
 

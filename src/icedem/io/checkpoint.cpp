@@ -101,6 +101,8 @@ ParamPrints fingerprint(const SimulationParams& p) {
   b(p.bond.kn, p.bond.ks, p.bond.sigma_c, p.bond.tau_c, p.bond.zeta);
   w(static_cast<std::uint8_t>(p.water_enabled), p.water.density, p.water.level, p.water.drag,
     p.water.rotational_drag, p.water.current, p.water.added_mass);
+  // the solid mass model (left out for spheres: their fingerprint is unchanged)
+  if (p.water.prism_height > 0.0) w(p.water.prism_height, p.water.plate_added_mass);
   s(p.skin);
   out.h[0] = g.h, out.h[1] = c.h, out.h[2] = b.h, out.h[3] = w.h, out.h[4] = s.h;
   return out;

@@ -1,5 +1,7 @@
 // Still water acting on a sphere: buoyancy of the submerged spherical cap and quadratic drag on
-// translation and rotation relative to the water (physics-notes section 3). A pure law.
+// translation and rotation relative to the water (physics-notes section 3). A pure law. With the
+// solid-ice mass model a particle of the sheet stands for a vertical prism of its cell's plan area
+// and the layer thickness instead: its buoyancy grows linearly with its immersion.
 #pragma once
 
 #include <algorithm>
@@ -13,7 +15,8 @@ namespace icedem {
 struct WaterLoad {
   Vec3 force;        // [N]
   Vec3 moment;       // about the sphere's centre [N m]
-  double submerged;  // submerged fraction of the sphere's volume [-]
+  double submerged;  // submerged fraction of the sphere's (or prism's) volume [-]
+  double volume;     // submerged volume [m^3]
 };
 
 struct WaterLaw {
@@ -26,6 +29,14 @@ struct WaterLaw {
   // mass (0.5 for a fully submerged sphere in unbounded potential flow) [-]; applied by the
   // Simulation, which knows the total load
   double added_mass = 0.0;
+  // t_l, the solid-ice mass model: a particle with a cell area (ParticleStore::cell_area) is a
+  // vertical prism of that plan area and this height, centred on the particle [m]; 0: every
+  // particle is a sphere (mass model "sphere")
+  double prism_height = 0.0;
+  // C_z: the water under a floating plate adds C_z rho_w V_sub to a prism's vertical mass only
+  // (the plate added mass rho_w L / (2 pi) per unit area, shared by the prisms in proportion to
+  // their submerged volume); applied by the Simulation [-]
+  double plate_added_mass = 0.0;
 
   // Volume of the cap of a sphere of radius r immersed to depth d in [0, 2r]: pi d^2 (3r - d) / 3.
   static double cap_volume(double r, double d) {
@@ -41,15 +52,48 @@ struct WaterLaw {
   [[nodiscard]] WaterLoad load(double r, double centre_z, const Vec3& v, const Vec3& w,
                                const Vec3& g) const {
     const double depth = level - (centre_z - r);
-    if (depth <= 0.0) return {{}, {}, 0.0};
+    if (depth <= 0.0) return {{}, {}, 0.0, 0.0};
     const double vol = cap_volume(r, depth);
     const double frac = vol / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-    WaterLoad out{-density * vol * g, {}, frac};
+    WaterLoad out{-density * vol * g, {}, frac, vol};
     const Vec3 u = v - current;
     out.force -= (0.5 * density * drag * std::numbers::pi * r * r * frac * norm(u)) * u;
     const double r2 = r * r;
     out.moment = -(0.5 * density * rotational_drag * r2 * r2 * r * frac * norm(w)) * w;
     return out;
+  }
+
+  // Loads on a prism of plan area `area` and height prism_height centred at `centre_z` (the
+  // particle, of radius r, moving at v and spinning at w). Buoyancy rho_w g area d_sub, d_sub the
+  // immersion clamped to [0, t_l], acts through the centre: the prism's centre of buoyancy lies
+  // under the cell's centre, and its orientation is not modelled (the sheet's righting moment comes
+  // from the different immersions of its cells). Drag on the submerged faces, the same Cd:
+  // vertically on the bottom face, -1/2 rho_w Cd area |u| u_z; horizontally on a side face of the
+  // cell's width sqrt(area) and the submerged depth, -1/2 rho_w Cd sqrt(area) d_sub |u| u_xy;
+  // the rotational drag is the sphere's, with the prism's submerged fraction.
+  [[nodiscard]] WaterLoad prism_load(double area, double r, double centre_z, const Vec3& v,
+                                     const Vec3& w, const Vec3& g) const {
+    const double depth = level - (centre_z - 0.5 * prism_height);
+    if (depth <= 0.0) return {{}, {}, 0.0, 0.0};
+    const double wet = std::min(depth, prism_height);
+    const double vol = area * wet;
+    WaterLoad out{-density * vol * g, {}, wet / prism_height, vol};
+    const Vec3 u = v - current;
+    const double c = 0.5 * density * drag * norm(u);
+    const double side = c * std::sqrt(area) * wet, bottom = c * area;
+    out.force -= Vec3{side * u.x, side * u.y, bottom * u.z};
+    const double r2 = r * r;
+    out.moment = -(0.5 * density * rotational_drag * r2 * r2 * r * out.submerged * norm(w)) * w;
+    return out;
+  }
+
+  // Submerged volume of a particle of radius r and cell area `area` centred at `centre_z`: its
+  // prism's when prism_height > 0 and area > 0, else its sphere's cap [m^3].
+  [[nodiscard]] double submerged_volume(double r, double area, double centre_z) const {
+    if (prism_height > 0.0 && area > 0.0) {
+      return area * std::clamp(level - (centre_z - 0.5 * prism_height), 0.0, prism_height);
+    }
+    return cap_volume(r, level - (centre_z - r));
   }
 };
 
