@@ -25,6 +25,7 @@ add_executable(icedem_tests
   physics/test_structures.cpp
   physics/test_water.cpp
   physics/test_bending.cpp
+  physics/test_solid_ice.cpp
 )
 target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(icedem_tests PRIVATE ICEDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -29,6 +29,42 @@ int check_bending(const Scenario& s) {
   return 0;
 }
 
+// The sheet's mass per unit area and its plate rigidity D_p and characteristic length
+// l_c = (D_p / (rho_w g))^(1/4) beside those of the ice it stands for, D = E h^3 / (12 (1 - nu^2)).
+std::string plate_lines(const Model& m, const Scenario& s) {
+  const ParticleStore& ps = m.sim->particles;
+  double mass = 0.0;
+  for (std::uint32_t p = m.sheet.first; p < m.sheet.first + m.sheet.count; ++p) mass += ps.m[p];
+  const double d = s.ice.particle_diameter;
+  const double row_pitch = s.ice.packing == Packing::hexagonal ? d * std::sqrt(3.0) / 2.0 : d;
+  const double area = m.sheet.columns * d * m.sheet.rows * row_pitch;
+  const double h = s.ice.thickness, e = s.analysis.elastic_modulus, nu = s.analysis.poisson_ratio;
+  const double ice_rigidity = e * h * h * h / (12.0 * (1.0 - nu * nu));
+  const double foundation = s.water.density * s.run.gravity;
+  const auto length = [foundation](double rigidity) {
+    return foundation > 0.0 ? fmt::format("{:.4g} m", std::pow(rigidity / foundation, 0.25))
+                            : std::string("infinite (no gravity)");
+  };
+  std::string out = fmt::format(
+      "# mass model {}: {:.4g} kg/m^2 over the sheet's {:.4g} m x {:.4g} m (solid ice of "
+      "ice.thickness: {:.4g} kg/m^2)\n",
+      s.ice.mass_model == MassModel::solid ? "solid" : "sphere", mass / area, m.sheet.columns * d,
+      m.sheet.rows * row_pitch, s.ice.density * h);
+  const char* which = s.ice.packing == Packing::square ? "square lattice, bending along the rows"
+                                                       : "hexagonal lattice, isotropic";
+  if (m.plate_rigidity) {
+    out += fmt::format("# plate rigidity of the sheet D_p = {:.4g} N m ({}), l_c = {}\n",
+                       *m.plate_rigidity, which, length(*m.plate_rigidity));
+  } else {
+    out += "# plate rigidity of the sheet: no lattice theory for several hexagonal layers\n";
+  }
+  out += fmt::format(
+      "# the ice it stands for (analysis.elastic_modulus {:.4g} Pa, poisson_ratio {:.3g}): "
+      "D = E h^3 / (12 (1 - nu^2)) = {:.4g} N m, l_c = {}\n",
+      e, nu, ice_rigidity, length(ice_rigidity));
+  return out;
+}
+
 int check_scenario(const ScenarioOptions& o) {
   const Scenario s = load_scenario(o.scenario, overrides_of(o));
   if (s.kind == ScenarioKind::three_point_bending) return check_bending(s);
@@ -46,6 +82,7 @@ int check_scenario(const ScenarioOptions& o) {
       m.sim->bonds.size(), m.sim->structures.size(),
       s.run.time_step > 0.0 ? fmt::format("time step {:.4g} s (set)", dt) : est.describe(), steps,
       steps * static_cast<double>(m.sim->particles.size()));
+  std::cout << plate_lines(m, s);
   return 0;
 }
 

@@ -29,6 +29,10 @@ variant typo 's/^thickness =/thicknes =/'
 expect "typo.toml:8: key 'ice.thicknes': unknown key; did you mean 'ice.thickness'\?" check "$work/typo.toml"
 variant type 's/^width = 0.4/width = "wide"/'
 expect "type.toml:7: key 'ice.width': cannot read \"wide\" as a length" check "$work/type.toml"
+variant mass 's/^particle_diameter = "32 mm"/&\nmass_model = "prism"/'
+expect "mass.toml:10: key 'ice.mass_model': 'prism' is not one of: sphere, solid" check "$work/mass.toml"
+variant plate '$a [water]\nplate_added_mass = true'
+expect "plate.toml:29: key 'water.plate_added_mass': the plate added mass acts on the cells of the solid mass model" check "$work/plate.toml"
 variant unit 's/^thickness = "32 mm"/thickness = "32 kg"/'
 expect "unit.toml:8: key 'ice.thickness': unit 'kg' is not a length unit" check "$work/unit.toml"
 variant missing '/^particle_diameter/d'

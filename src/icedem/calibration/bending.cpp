@@ -90,6 +90,23 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double d, double spa
   return t;
 }
 
+std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double d,
+                                             const ParallelBondLaw& bond, double contact_kn,
+                                             double radius_multiplier) {
+  if (packing == Packing::square) {
+    // the span only sets the slopes, not EI
+    return lattice_beam_theory(layers, 1, d, 10.0 * d, bond, contact_kn, radius_multiplier)
+               .flexural_rigidity /
+           d;
+  }
+  if (packing == Packing::hexagonal && layers == 1) {
+    const double rb = radius_multiplier * 0.5 * d;
+    return 2.0 / std::sqrt(3.0) *
+           (9.0 / 8.0 * bond.bending_stiffness(rb) + 3.0 / 8.0 * bond.twisting_stiffness(rb));
+  }
+  return std::nullopt;
+}
+
 BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) {
   SheetSpec beam = spec.beam;
   const double d = beam.diameter;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,15 @@ struct LatticeBeamTheory {
 LatticeBeamTheory lattice_beam_theory(int layers, int rows, double diameter, double span,
                                       const ParallelBondLaw& bond, double contact_kn,
                                       double radius_multiplier);
+
+// Plate bending rigidity per unit width [N m] of a sheet of `layers` layers of particles of
+// diameter d. Square packing, bending along the rows: the beam theory's EI above for one row,
+// divided by D (k_b = Kn Rb^2 / 4 for one layer). Hexagonal packing, one layer: the isotropic
+// (2 / sqrt 3)(9/8 k_b + 3/8 k_t), k_t = Ks Rb^2 / 2 (docs/models.md). Otherwise no lattice
+// theory is at hand: nullopt.
+std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double d,
+                                             const ParallelBondLaw& bond, double contact_kn,
+                                             double radius_multiplier);
 
 struct BendingSpec {
   SheetSpec beam;     // length along x (the span), width along y, thickness; centred by the test

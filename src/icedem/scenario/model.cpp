@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "icedem/engine/timestep.hpp"
@@ -73,6 +75,7 @@ SheetSpec sheet_spec(const Scenario& s) {
   sheet.size_dispersion = s.ice.size_dispersion;
   sheet.position_jitter = s.ice.position_jitter;
   sheet.seed = s.run.seed;
+  sheet.mass_model = s.ice.mass_model;
   return sheet;
 }
 
@@ -115,6 +118,29 @@ Model build_model(const Scenario& s, int threads) {
   prm.water.rotational_drag = s.water.rotational_drag;
   prm.water.added_mass = s.water.added_mass;
   prm.water.current = s.water.current;
+  if (s.ice.mass_model == MassModel::solid) prm.water.prism_height = s.ice.particle_diameter;
+  const int layers =
+      std::max(1, static_cast<int>(std::lround(s.ice.thickness / s.ice.particle_diameter)));
+  const std::optional<double> rigidity =
+      lattice_plate_rigidity(s.ice.packing, layers, s.ice.particle_diameter, prm.bond,
+                             s.contact.normal_stiffness, s.bond.radius_multiplier);
+  std::optional<double> lc;
+  if (rigidity && s.run.gravity > 0.0)
+    lc = std::pow(*rigidity / (s.water.density * s.run.gravity), 0.25);
+  if (s.water.plate_added_mass) {
+    if (!lc) {
+      throw s.error("water.plate_added_mass",
+                    s.run.gravity > 0.0
+                        ? "no lattice rigidity is known for this sheet (square packing, or one "
+                          "hexagonal layer), so its characteristic length is not either"
+                        : "needs gravity (run.gravity > 0): the characteristic length "
+                          "(D_p / (rho_w g))^(1/4) is infinite without it");
+    }
+    // rho_w L / (2 pi) per unit area with L = 2 pi l_c, shared by the prisms of a column in
+    // proportion to their submerged volume, which totals the draft rho_i / rho_w x layers x D
+    const double draft = s.ice.density / s.water.density * layers * s.ice.particle_diameter;
+    prm.water.plate_added_mass = *lc / draft;
+  }
 
   Model m;
   m.sim = std::make_unique<Simulation>(prm);
@@ -174,6 +200,8 @@ Model build_model(const Scenario& s, int threads) {
         std::string(e.what()) + "; set run.allow_unstable_time_step = true to run it anyway");
   }
   m.modelled_thickness = m.sheet.layers * d;
+  m.plate_rigidity = rigidity;
+  m.characteristic_length = lc;
   return m;
 }
 

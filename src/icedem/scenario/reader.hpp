@@ -380,6 +380,8 @@ constexpr Range open_open(double lo, double hi) { return {Range::open_open, lo, 
 
 inline const std::vector<std::pair<std::string, Packing>> packing_names{
     {"square", Packing::square}, {"hexagonal", Packing::hexagonal}};
+inline const std::vector<std::pair<std::string, MassModel>> mass_model_names{
+    {"sphere", MassModel::sphere}, {"solid", MassModel::solid}};
 inline const std::vector<std::pair<std::string, EdgeBoundary>> edge_names{
     {"free", EdgeBoundary::free}, {"roller", EdgeBoundary::roller}, {"held", EdgeBoundary::held}};
 inline const std::vector<std::pair<std::string, StructureKind>> kind_names{

@@ -242,6 +242,16 @@ void check_reference(Reader& r, Target& t) {
   }
 }
 
+// The plate added mass acts on the solid model's prisms only.
+void check_plate_added_mass(Reader& r, Target& t) {
+  const Scenario& s = *t.s;
+  if (s.water.plate_added_mass && s.ice.mass_model != MassModel::solid) {
+    throw r.error("water.plate_added_mass",
+                  "the plate added mass acts on the cells of the solid mass model: set "
+                  "ice.mass_model = \"solid\"");
+  }
+}
+
 using Check = void (*)(Reader&, Target&);
 const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
@@ -254,6 +264,7 @@ const std::map<std::string_view, Check> checks{
     {"structure.top_elevation", check_top_elevation},
     {"structure.normal", check_normal},
     {"structure.position", check_position},
+    {"water.plate_added_mass", check_plate_added_mass},
     {"analysis.structure", check_analysis_structure},
     {"analysis.reference", check_reference},
 };

@@ -33,6 +33,7 @@ struct IceScenario {
   double particle_diameter{};  // D [m]
   double density{};            // [kg/m^3]
   Packing packing{};
+  MassModel mass_model{};
   double size_dispersion{};  // [-]
   double position_jitter{};  // [-]
   // sigma_f of the ice: the bond strength is derived from it by the calibration fit [Pa]
@@ -85,6 +86,7 @@ struct WaterScenario {
   double drag{};             // [-]
   double rotational_drag{};  // [-]
   double added_mass{};       // added-mass coefficient Ca [-]
+  bool plate_added_mass{};   // the water under the plate adds vertical mass (solid model only)
   Vec3 current;              // [m/s]
 };
 

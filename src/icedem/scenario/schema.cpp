@@ -61,6 +61,15 @@ std::vector<Key> sheet_keys() {
        .doc = "in-plane packing: `\"square\"` or `\"hexagonal\"` (rows D sqrt(3)/2 apart, every "
               "other row shifted by D/2)",
        .to = in(&Scenario::ice, &IceScenario::packing)},
+      {.name = "ice.mass_model",
+       .def = constant(std::string("sphere")),
+       .doc = "`\"sphere\"`: each particle is a sphere of `ice.density` (a one-layer sheet of "
+              "D = h weighs 52 % (square) or 60 % (hexagonal) of solid ice and floats deeper); "
+              "`\"solid\"`: each particle stands for its cell of the sheet times the layer "
+              "thickness, a prism that weighs and floats as solid ice (buoyancy linear in the "
+              "immersion; contacts stay those of the spheres; see docs/models.md)",
+       .to = in(&Scenario::ice, &IceScenario::mass_model),
+       .read_by = sheet_runs},
       {.name = "ice.size_dispersion",
        .def = constant(0.0),
        .range = half_open(0.0, 0.5),
@@ -307,6 +316,14 @@ std::vector<Key> sheet_keys() {
        .doc = "added-mass coefficient Ca: the translational mass becomes m + Ca rho_w V_sub (0.5 "
               "for a submerged sphere)",
        .to = in(&Scenario::water, &WaterScenario::added_mass),
+       .read_by = sheet_runs},
+      {.name = "water.plate_added_mass",
+       .def = constant(false),
+       .doc = "the water under the deforming plate adds rho_w l_c per unit area (rho_w L / (2 pi) "
+              "of potential flow, L = 2 pi l_c, l_c the sheet's characteristic length) to the "
+              "vertical inertia only; needs `ice.mass_model = \"solid\"` and a lattice whose "
+              "rigidity is known (square, or one hexagonal layer)",
+       .to = in(&Scenario::water, &WaterScenario::plate_added_mass),
        .read_by = sheet_runs},
       {.name = "water.current",
        .dim = Dim::velocity,

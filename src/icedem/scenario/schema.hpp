@@ -33,7 +33,7 @@ struct Target {
 // integer, true/false, a string, [x, y, z] or one of an enumeration's names).
 using Slot =
     std::variant<double*, std::optional<double>*, std::uint64_t*, int*, bool*, std::string*, Vec3*,
-                 Packing*, EdgeBoundary*, StructureKind*, ScenarioKind*>;
+                 Packing*, MassModel*, EdgeBoundary*, StructureKind*, ScenarioKind*>;
 
 // A value as declared or written: numbers, integers, booleans, strings (also an enumeration's
 // name, and "auto") and vectors.

@@ -65,6 +65,8 @@ template <typename E>
 const std::vector<std::pair<std::string, E>>& names_for() {
   if constexpr (std::is_same_v<E, Packing>) {
     return packing_names;
+  } else if constexpr (std::is_same_v<E, MassModel>) {
+    return mass_model_names;
   } else if constexpr (std::is_same_v<E, EdgeBoundary>) {
     return edge_names;
   } else if constexpr (std::is_same_v<E, StructureKind>) {

@@ -1,0 +1,253 @@
+// The solid-ice mass model against closed-form answers: the cells tile the sheet, the sheet
+// weighs rho_i h per unit area and floats at the draft rho_i / rho_w h, and a floating bonded
+// strip loaded at its free edge deflects like a semi-infinite beam on an elastic foundation of
+// modulus rho_w g (Hetenyi 1946).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "icedem/calibration/bending.hpp"
+#include "icedem/generate/bonding.hpp"
+#include "icedem/generate/sheet.hpp"
+#include "icedem/scenario/model.hpp"
+#include "support.hpp"
+
+using namespace icedem;
+using namespace icedem::testing;
+
+namespace {
+constexpr double kH = 0.03203;  // the HSVA ice thickness, one layer [m]
+constexpr double kRhoW = 1000.0, kG = 9.81;
+
+SheetSpec spec_of(Packing packing, int columns, int rows, int layers, double d = kH) {
+  SheetSpec spec;
+  spec.packing = packing;
+  spec.diameter = d;
+  spec.thickness = layers * d;
+  spec.length = columns * d;
+  const double pitch = packing == Packing::hexagonal ? d * std::sqrt(3.0) / 2.0 : d;
+  spec.width = d + (rows - 1) * pitch;
+  spec.density = kRho;
+  spec.mass_model = MassModel::solid;
+  spec.origin = {0.5 * d, 0.5 * d, -0.5 * d};
+  return spec;
+}
+
+double row_pitch(Packing packing, double d) {
+  return packing == Packing::hexagonal ? d * std::sqrt(3.0) / 2.0 : d;
+}
+
+SimulationParams floating_params(double d) {
+  SimulationParams prm;
+  prm.gravity = {0.0, 0.0, -kG};
+  prm.contact = {2.5e6, 2.5e5, 0.2, 0.5};
+  prm.bond = {2.5e6, 2.5e5, 1e12, 1e12, 0.2};  // bonds that do not break
+  prm.water_enabled = true;
+  prm.water.density = kRhoW;
+  prm.water.prism_height = d;
+  return prm;
+}
+
+// Steps with every velocity scaled by exp(-c dt) each step (dynamic relaxation: the static state
+// does not depend on it).
+void relax(Simulation& sim, int steps, double c) {
+  const double keep = std::exp(-c * sim.dt());
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    for (auto& v : sim.particles.v) v = v * keep;
+    for (auto& w : sim.particles.w) w = w * keep;
+  }
+}
+}  // namespace
+
+TEST(SolidIce, PrismBuoyancyIsLinearInTheImmersion) {
+  WaterLaw water;
+  water.prism_height = 0.03;
+  const double area = 0.03 * 0.026, g = 9.81;
+  const Vec3 gv{0.0, 0.0, -g};
+  // centre at -0.005: immersion 0.02 of 0.03
+  WaterLoad l = water.prism_load(area, 0.015, -0.005, {}, {}, gv);
+  EXPECT_NEAR(l.force.z, 1000.0 * g * area * 0.02, 1e-12);
+  EXPECT_NEAR(l.submerged, 2.0 / 3.0, 1e-15);
+  EXPECT_EQ(water.prism_load(area, 0.015, 0.016, {}, {}, gv).force.z, 0.0);  // dry
+  l = water.prism_load(area, 0.015, -0.5, {}, {}, gv);  // deep under: the whole prism
+  EXPECT_NEAR(l.force.z, 1000.0 * g * area * 0.03, 1e-12);
+  // drag: bottom face for vertical motion, a submerged side face for horizontal motion
+  const double cd = water.drag;
+  l = water.prism_load(area, 0.015, -0.005, {0.0, 0.0, 0.1}, {}, {});
+  EXPECT_NEAR(l.force.z, -0.5 * 1000.0 * cd * area * 0.1 * 0.1, 1e-15);
+  l = water.prism_load(area, 0.015, -0.005, {0.1, 0.0, 0.0}, {}, {});
+  EXPECT_NEAR(l.force.x, -0.5 * 1000.0 * cd * std::sqrt(area) * 0.02 * 0.1 * 0.1, 1e-15);
+}
+
+TEST(SolidIce, CellsTileTheSheetAndItWeighsAsSolidIce) {
+  for (Packing packing : {Packing::square, Packing::hexagonal}) {
+    for (int layers : {1, 2}) {
+      ParticleStore ps;
+      const SheetInfo info = make_sheet(spec_of(packing, 9, 7, layers), ps);
+      const double area = info.columns * kH * info.rows * row_pitch(packing, kH);
+      double cells = 0.0, mass = 0.0;
+      for (std::uint32_t p = 0; p < info.count; ++p) {
+        cells += ps.cell_area[p];
+        mass += ps.m[p];
+      }
+      EXPECT_NEAR(cells, layers * area, 1e-14 * cells);
+      // the areal mass is rho_i h to round-off
+      EXPECT_NEAR(mass / area, kRho * layers * kH, 1e-12 * kRho * kH) << layers;
+      EXPECT_DOUBLE_EQ(info.layer_thickness, kH);
+    }
+  }
+  // the sphere model's shortfall: pi / 6 = 52 % of solid ice for square packing
+  ParticleStore ps;
+  SheetSpec spec = spec_of(Packing::square, 9, 7, 1);
+  spec.mass_model = MassModel::sphere;
+  const SheetInfo info = make_sheet(spec, ps);
+  double mass = 0.0;
+  for (double m : ps.m) mass += m;
+  EXPECT_NEAR(mass / (info.columns * info.rows * kH * kH) / (kRho * kH), std::numbers::pi / 6.0,
+              1e-12);
+}
+
+TEST(SolidIce, FloatSheetPlacesItAtTheDraftOfSolidIce) {
+  for (int layers : {1, 2}) {
+    ParticleStore ps;
+    const SheetInfo info = make_sheet(spec_of(Packing::hexagonal, 6, 5, layers), ps);
+    WaterLaw water;
+    water.prism_height = kH;
+    float_sheet(ps, info.first, info.count, water);
+    double bottom = 0.0;
+    for (std::uint32_t p = 0; p < info.count; ++p) bottom = std::min(bottom, ps.x[p].z - 0.5 * kH);
+    EXPECT_NEAR(-bottom, kRho / kRhoW * layers * kH, 1e-12);
+  }
+}
+
+TEST(SolidIce, FreeSheetSettlesAtTheDraftOfSolidIce) {
+  // dropped from 3 mm above its draft with the water loads of the step
+  auto sim = std::make_unique<Simulation>(floating_params(kH));
+  const SheetInfo info = make_sheet(spec_of(Packing::square, 6, 5, 1), sim->particles);
+  bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * kH, 1.0);
+  for (auto& x : sim->particles.x) x.z = 0.5 * kH - kRho / kRhoW * kH + 0.003;
+  sim->prepare();
+  const double omega = std::sqrt(kRhoW * kG / (kRho * kH));  // heave of solid ice on water
+  relax(*sim, static_cast<int>(12.0 / omega / sim->dt()), 2.0 * omega);
+  double draft = 0.0;
+  for (std::uint32_t p = 0; p < info.count; ++p) {
+    draft += 0.5 * kH - sim->particles.x[p].z;
+  }
+  draft /= info.count;
+  const double expected = kRho / kRhoW * kH;
+  RecordProperty("draft_relative_error", std::to_string(draft / expected - 1.0));
+  std::printf("free draft %.6g mm, theory %.6g mm (%.3g %%)\n", 1e3 * draft, 1e3 * expected,
+              100.0 * (draft / expected - 1.0));
+  EXPECT_NEAR(draft, expected, 1e-3 * expected);  // within 0.1 %
+}
+
+TEST(SolidIce, FloatingStripUnderAnEdgeLoadDeflectsLikeABeamOnAnElasticFoundation) {
+  // Hetenyi: a semi-infinite beam on a foundation of modulus k under an end load P deflects
+  // w(0) = 2 P beta / k, beta = (k / (4 EI))^(1/4); per unit width, k = rho_w g and EI the
+  // lattice's plate rigidity along the rows (one layer: k_b = Kn Rb^2 / 4, the beam theory's)
+  const SimulationParams prm = floating_params(kH);
+  const double rigidity =
+      *lattice_plate_rigidity(Packing::square, 1, kH, prm.bond, prm.contact.kn, 1.0);
+  const double k = kRhoW * kG, beta = std::pow(k / (4.0 * rigidity), 0.25);
+  const int columns = static_cast<int>(std::ceil(6.0 / beta / kH));  // beta L = 6
+  const int rows = 2;
+  auto sim = std::make_unique<Simulation>(prm);
+  const SheetInfo info = make_sheet(spec_of(Packing::square, columns, rows, 1), sim->particles);
+  bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * kH, 1.0);
+  float_sheet(sim->particles, info.first, info.count, prm.water);
+  const double line_load = 2.0;  // P [N/m]: about 0.8 mm at the edge, within the freeboard
+  sim->applied_force.assign(sim->particles.size(), Vec3{});
+  for (std::uint32_t p = 0; p < info.count; ++p) {
+    if (sim->particles.x0[p].x < info.lo.x + 0.5 * kH)
+      sim->applied_force[p] = {0, 0, -line_load * kH};
+  }
+  sim->prepare();
+  const double omega = std::sqrt(k / (kRho * kH));
+  relax(*sim, static_cast<int>(10.0 / omega / sim->dt()), 2.0 * omega);
+  double w0 = 0.0;
+  int n = 0;
+  for (std::uint32_t p = 0; p < info.count; ++p) {
+    if (sim->particles.x0[p].x >= info.lo.x + 0.5 * kH) continue;
+    w0 += sim->particles.x0[p].z - sim->particles.x[p].z;
+    ++n;
+  }
+  w0 /= n;
+  // The load acts on the edge cells' centres, a = D/2 from the free edge. Hetenyi's
+  // superposition (an infinite beam loaded at a, plus the end force P (C + 2 D) and moment
+  // -P (C + D) / beta that free the end) gives under the load
+  // w(a) = P beta / (2 k) [1 + (C + 2 D) A - 2 (C + D) B] at z = beta a, with
+  // A = e^-z (cos z + sin z), B = e^-z sin z, C = e^-z (cos z - sin z), D = e^-z cos z;
+  // for a = 0 this is the end load's w(0) = 2 P beta / k.
+  const double end_load = 2.0 * line_load * beta / k;
+  const double z = beta * 0.5 * kH, e = std::exp(-z);
+  const double fa = e * (std::cos(z) + std::sin(z)), fb = e * std::sin(z);
+  const double fc = e * (std::cos(z) - std::sin(z)), fd = e * std::cos(z);
+  const double theory =
+      line_load * beta / (2.0 * k) * (1.0 + (fc + 2.0 * fd) * fa - 2.0 * (fc + fd) * fb);
+  std::printf(
+      "Hetenyi edge deflection: model %.5g mm, theory %.5g mm for the load at D/2 (%.2f %%), "
+      "%.5g mm for the load at the end (%.2f %%); D_p %.4g N m, beta %.4g 1/m, %d x %d "
+      "particles, %llu steps\n",
+      1e3 * w0, 1e3 * theory, 100.0 * (w0 / theory - 1.0), 1e3 * end_load,
+      100.0 * (w0 / end_load - 1.0), rigidity, beta, columns, rows,
+      static_cast<unsigned long long>(sim->step_count()));
+  EXPECT_NEAR(w0, theory, 0.05 * theory);
+  // the end load's w(0) differs by about beta D (6 %) from the load half a cell in
+  EXPECT_NEAR(w0 / end_load, theory / end_load, 0.05);
+  EXPECT_TRUE(sim->breaks.empty());
+}
+
+TEST(SolidIce, PlateAddedMassActsOnTheVerticalOnly) {
+  // a submerged prism of 500 kg/m^3 released from rest with a horizontal push force, no drag:
+  // a_z = g (rho_w - rho) / (rho + C_z rho_w) and a_x = F / m, constant while it stays submerged
+  for (double cz : {0.0, 3.0}) {
+    SimulationParams prm;
+    prm.gravity = {0.0, 0.0, -kG};
+    prm.water_enabled = true;
+    prm.water.drag = 0.0;
+    prm.water.rotational_drag = 0.0;
+    prm.water.prism_height = 0.02;
+    prm.water.plate_added_mass = cz;
+    Simulation sim(prm);
+    sim.particles.add({0.0, 0.0, -1.0}, 0.01, 500.0);
+    sim.particles.cell_area[0] = 0.02 * 0.02;
+    set_solid_masses(sim.particles, 0, 1, 500.0, 0.02);
+    const double m = sim.particles.m[0];
+    sim.applied_force = {{0.1, 0.0, 0.0}};
+    sim.set_dt(1e-4);
+    sim.prepare();
+    for (int k = 0; k < 1000; ++k) sim.step();
+    const double t = sim.time();
+    EXPECT_NEAR(sim.particles.v[0].z, kG * 500.0 / (500.0 + cz * 1000.0) * t, 1e-9);
+    EXPECT_NEAR(sim.particles.v[0].x, 0.1 / m * t, 1e-9);
+  }
+}
+
+TEST(SolidIce, ScenarioSetsThePlateAddedMassFromTheCharacteristicLength) {
+  const std::string text = R"([ice]
+length = 0.3
+width = 0.2
+thickness = 0.032
+particle_diameter = 0.032
+mass_model = "solid"
+[bond]
+strength = 1e5
+[water]
+plate_added_mass = true
+[run]
+duration = 0.01
+)";
+  const Model m = build_model(parse_scenario(text, "plate.toml"));
+  ASSERT_TRUE(m.characteristic_length.has_value());
+  // rho_w l_c per unit area, shared over the draft rho_i / rho_w h
+  EXPECT_NEAR(m.sim->params().water.plate_added_mass,
+              *m.characteristic_length / (920.0 / 1000.0 * 0.032), 1e-12);
+  EXPECT_NEAR(*m.plate_rigidity, 0.25 * 2.5e6 * 0.016 * 0.016, 1e-9);  // k_b of one layer
+  EXPECT_DOUBLE_EQ(m.sim->params().water.prism_height, 0.032);
+  // solid ice: the areal mass rho_i h
+  double mass = 0.0;
+  for (double pm : m.sim->particles.m) mass += pm;
+  EXPECT_NEAR(mass / (m.sheet.columns * m.sheet.rows * 0.032 * 0.032), 920.0 * 0.032, 1e-9);
+}
