@@ -20,6 +20,12 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# CGAL (header-only, Debian's libcgal-dev) for the regular triangulation of random sheets, used
+# in one translation unit only; its exact predicates need GMP and MPFR. The CGAL::CGAL target is
+# not linked: it would change the compile flags of the whole library.
+find_package(CGAL CONFIG REQUIRED)
+find_library(ICEDEM_GMP gmp REQUIRED)
+find_library(ICEDEM_MPFR mpfr REQUIRED)
 
 add_library(icedem_warnings INTERFACE)
 target_compile_options(icedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -73,6 +79,8 @@ add_library(icedem_core STATIC
   src/icedem/analysis/load_analysis.cpp
   src/icedem/generate/sheet.cpp
   src/icedem/generate/bonding.cpp
+  src/icedem/generate/random_sheet.cpp
+  src/icedem/generate/triangulation.cpp
   src/icedem/generate/bench_sheet.cpp
   src/icedem/calibration/bending.cpp
   src/icedem/calibration/strength_fit.cpp
@@ -89,7 +97,7 @@ endif()
 target_compile_options(icedem_core PRIVATE -fno-math-errno)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3
-                      PRIVATE icedem_warnings)
+                      PRIVATE icedem_warnings ${ICEDEM_MPFR} ${ICEDEM_GMP})
 
 add_executable(icedem
   apps/icedem/main.cpp

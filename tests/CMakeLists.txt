@@ -9,6 +9,7 @@ add_executable(icedem_tests
   unit/test_stl.cpp
   unit/test_timestep.cpp
   unit/test_sheet.cpp
+  unit/test_random_sheet.cpp
   unit/test_vtk.cpp
   unit/test_checkpoint.cpp
   unit/test_scenario.cpp

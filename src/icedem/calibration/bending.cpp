@@ -115,10 +115,11 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
     ps.x[p].y -= y_mid;
     ps.x0[p].y -= y_mid;
   }
-  bond_touching_pairs(ps, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
+  bond_sheet(ps, info_, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
   square_ = beam.packing == Packing::square;
   const double pitch = square_ ? d : d * std::sqrt(3.0) / 2.0;
-  b_ = info_.rows * pitch;
+  // random packing: the width of the beam's rectangle
+  b_ = beam.packing == Packing::random ? info_.hi.y - info_.lo.y + d : info_.rows * pitch;
   h_ = info_.layers * d;
   // the mid-span plane is a plane of symmetry: its particles do not move along the beam
   double span_mass = 0.0;
@@ -142,8 +143,12 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   rod("platen", {0.0, 0.0, h_ + rp}, rp);
 
   // speed: the estimated failure deflection after quasi_static_periods periods of the first mode
-  // (the square lattice's theory stands in for a hexagonal one in this estimate)
-  theory_ = lattice_beam_theory(info_.layers, info_.rows, d, spec.span, spec.sim.bond,
+  // (the square lattice's theory stands in for a hexagonal or random one in this estimate; a
+  // random beam counts as b / D rows)
+  const int rows = beam.packing == Packing::random
+                       ? std::max(1, static_cast<int>(std::lround(b_ / d)))
+                       : info_.rows;
+  theory_ = lattice_beam_theory(info_.layers, rows, d, spec.span, spec.sim.bond,
                                 spec.sim.contact.kn, spec.radius_multiplier);
   period_ = 2.0 * std::numbers::pi * std::sqrt(0.5 * span_mass / theory_.slope);
   const double failure_deflection = theory_.first_break_force / theory_.slope;
@@ -219,6 +224,9 @@ BendingResult BendingTest::result() const {
   r.columns = info_.columns;
   r.particles = sim_.particles.size();
   r.bonds = sim_.bonds.size();
+  const SheetStats stats = sheet_stats(info_, sim_.bonds);
+  r.area_fraction = stats.area_fraction;
+  r.coordination = stats.coordination;
   r.broken = sim_.breaks.size();
   r.width = b_;
   r.thickness = h_;

@@ -76,6 +76,7 @@ struct BendingSample {
 struct BendingResult {
   int layers = 0, rows = 0, columns = 0;
   std::size_t particles = 0, bonds = 0, broken = 0;
+  double area_fraction = 0.0, coordination = 0.0;  // of the beam's layers (see SheetStats)
   double width = 0.0, thickness = 0.0;  // modelled section b = rows x row pitch, h = layers x D
   double dt = 0.0, speed = 0.0, time = 0.0;
   std::uint64_t steps = 0;

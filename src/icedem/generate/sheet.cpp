@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
+
+#include "icedem/generate/random_sheet.hpp"
+#include "icedem/generate/triangulation.hpp"
 
 namespace icedem {
 
@@ -12,6 +16,66 @@ namespace {
 // Portable uniform number in [-1, 1) (the standard distributions differ between libraries).
 double uniform_pm1(std::mt19937_64& gen) {
   return static_cast<double>(gen() >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+}
+
+// The power cells and triangulation edges of each layer (all layers have one pattern in x, y
+// for random packing; the lattices' layers are triangulated one by one) and the area fraction.
+void describe_layers(const ParticleStore& ps, SheetInfo& info, double d) {
+  const Rectangle rect{info.lo.x - 0.5 * d, info.lo.y - 0.5 * d, info.hi.x + 0.5 * d,
+                       info.hi.y + 0.5 * d};
+  info.cell_area.assign(info.count, 0.0);
+  double disc_area = 0.0;
+  for (int l = 0; l < info.layers; ++l) {
+    const std::uint32_t first = info.first + static_cast<std::uint32_t>(l) * info.per_layer;
+    PlanarDiscs discs;
+    for (std::uint32_t p = first; p < first + info.per_layer; ++p) {
+      discs.x.push_back(ps.x[p].x);
+      discs.y.push_back(ps.x[p].y);
+      discs.r.push_back(ps.r[p]);
+      if (l == 0) disc_area += std::numbers::pi * ps.r[p] * ps.r[p];
+    }
+    const PowerDiagram pd = power_diagram(discs, rect);
+    for (std::uint32_t k = 0; k < info.per_layer; ++k) {
+      info.cell_area[first - info.first + k] = pd.cell_area[k];
+    }
+    for (std::size_t e = 0; e < pd.edge_i.size(); ++e) {
+      info.plane_i.push_back(first + pd.edge_i[e]);
+      info.plane_j.push_back(first + pd.edge_j[e]);
+    }
+  }
+  info.area_fraction = disc_area / rect.area();
+}
+
+SheetInfo make_random_sheet(const SheetSpec& spec, ParticleStore& ps) {
+  const double d = spec.diameter;
+  RandomLayerSpec layer;
+  layer.rect = {spec.origin.x - 0.5 * d, spec.origin.y - 0.5 * d,
+                spec.origin.x - 0.5 * d + spec.length, spec.origin.y - 0.5 * d + spec.width};
+  layer.diameter = d;
+  layer.size_dispersion = spec.size_dispersion;
+  layer.seed = spec.seed;
+  const PlanarDiscs discs = random_layer(layer);  // throws for a sheet narrower than 2 D
+  SheetInfo info;
+  info.packing = Packing::random;
+  info.first = static_cast<std::uint32_t>(ps.size());
+  info.layers = std::max(1, static_cast<int>(std::lround(spec.thickness / d)));
+  info.lo = spec.origin;
+  info.hi = {layer.rect.x1 - 0.5 * d, layer.rect.y1 - 0.5 * d,
+             spec.origin.z + (info.layers - 1) * d};
+  info.per_layer = static_cast<std::uint32_t>(discs.x.size());
+  std::mt19937_64 gen(spec.seed ^ 0x6a09e667f3bcc909ULL);  // the jitter's own stream
+  for (int l = 0; l < info.layers; ++l) {
+    for (std::size_t k = 0; k < discs.x.size(); ++k) {
+      Vec3 p{discs.x[k], discs.y[k], spec.origin.z + l * d};
+      if (spec.position_jitter > 0.0) {
+        p.x += spec.position_jitter * d * uniform_pm1(gen);
+        p.y += spec.position_jitter * d * uniform_pm1(gen);
+      }
+      ps.add(p, discs.r[k], spec.density);
+    }
+  }
+  info.count = static_cast<std::uint32_t>(ps.size()) - info.first;
+  return info;
 }
 }  // namespace
 
@@ -25,6 +89,11 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   }
   if (!(spec.position_jitter >= 0.0 && spec.position_jitter < 0.25)) {
     throw std::invalid_argument("position jitter must lie in [0, 0.25)");
+  }
+  if (spec.packing == Packing::random) {
+    SheetInfo info = make_random_sheet(spec, ps);
+    describe_layers(ps, info, d);
+    return info;
   }
   const bool hex = spec.packing == Packing::hexagonal;
   const double row_pitch = hex ? d * std::sqrt(3.0) / 2.0 : d;
@@ -54,6 +123,9 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
     }
   }
   info.count = static_cast<std::uint32_t>(ps.size()) - info.first;
+  info.packing = spec.packing;
+  info.per_layer = info.count / static_cast<std::uint32_t>(info.layers);
+  describe_layers(ps, info, d);
   return info;
 }
 

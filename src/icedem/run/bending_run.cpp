@@ -43,7 +43,7 @@ nlohmann::ordered_json bending_result_json(const Scenario& s, const BendingResul
                    {"thickness_m", s.ice.thickness},
                    {"particle_diameter_m", s.ice.particle_diameter},
                    {"diameter_ratio", diameter_ratio(s)},
-                   {"packing", s.ice.packing == Packing::square ? "square" : "hexagonal"},
+                   {"packing", packing_name(s.ice.packing)},
                    {"layers", r.layers},
                    {"rows", r.rows},
                    {"columns", r.columns},
@@ -52,6 +52,8 @@ nlohmann::ordered_json bending_result_json(const Scenario& s, const BendingResul
                    {"span_m", s.bending.span}};
   j["particles"] = r.particles;
   j["bonds"] = r.bonds;
+  j["area_fraction"] = r.area_fraction;
+  j["coordination"] = r.coordination;
   j["time_step_s"] = r.dt;
   j["platen_speed_m_per_s"] = r.speed;
   j["first_mode_period_s"] = r.period;

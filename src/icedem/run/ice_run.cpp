@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "icedem/generate/bonding.hpp"
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
@@ -317,6 +318,11 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   j["layers"] = model_.sheet.layers;
   j["modelled_thickness_m"] = model_.modelled_thickness;
   j["bonds"] = sim().bonds.size();
+  const SheetStats stats = sheet_stats(model_.sheet, sim().bonds);
+  j["packing"] = packing_name(scenario_.ice.packing);
+  j["area_fraction"] = stats.area_fraction;
+  j["coordination"] = stats.coordination;  // 2 x bonds within a layer / particles
+  j["layer_bonds"] = stats.layer_bonds;
   j["broken_bonds"] = sim().breaks.size();
   std::size_t tension = 0;
   for (const BondBreak& b : sim().breaks) tension += b.mode == BreakMode::tension ? 1 : 0;

@@ -49,9 +49,9 @@ std::string settings_text(const Scenario& s) {
   return fmt::format(
       "{} packing, bond Kn = {:.4g} N/m, Ks = {:.4g} N/m, contact Kn = {:.4g} N/m, friction "
       "{:.3g}, span = {:.3g} x thickness, quasi-static periods {:.3g}",
-      s.ice.packing == Packing::square ? "square" : "hexagonal", s.bond.normal_stiffness,
-      s.bond.shear_stiffness, s.contact.normal_stiffness, s.contact.friction,
-      s.bending.span / s.ice.thickness, s.bending.quasi_static_periods);
+      packing_name(s.ice.packing), s.bond.normal_stiffness, s.bond.shear_stiffness,
+      s.contact.normal_stiffness, s.contact.friction, s.bending.span / s.ice.thickness,
+      s.bending.quasi_static_periods);
 }
 
 std::string sweep_table(const std::vector<SweepCase>& cases, const StrengthFit& fit, double bond0) {

@@ -127,9 +127,9 @@ Model build_model(const Scenario& s, int threads) {
   try {
     m.sheet = make_sheet(sheet, sim.particles);
   } catch (const std::invalid_argument& e) {
-    throw s.error("ice", e.what());
+    throw s.error(s.ice.packing == Packing::random ? "ice.packing" : "ice", e.what());
   }
-  bond_touching_pairs(sim.particles, sim.bonds, s.bond.gap_tolerance, s.bond.radius_multiplier);
+  bond_sheet(sim.particles, m.sheet, sim.bonds, s.bond.gap_tolerance, s.bond.radius_multiplier);
   if (s.water.enabled) {  // the reader checked that the ice floats
     float_sheet(sim.particles, m.sheet.first, m.sheet.count, prm.water);
   }

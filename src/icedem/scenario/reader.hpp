@@ -379,7 +379,7 @@ constexpr Range half_open(double lo, double hi) { return {Range::half_open, lo, 
 constexpr Range open_open(double lo, double hi) { return {Range::open_open, lo, hi}; }
 
 inline const std::vector<std::pair<std::string, Packing>> packing_names{
-    {"square", Packing::square}, {"hexagonal", Packing::hexagonal}};
+    {"square", Packing::square}, {"hexagonal", Packing::hexagonal}, {"random", Packing::random}};
 inline const std::vector<std::pair<std::string, EdgeBoundary>> edge_names{
     {"free", EdgeBoundary::free}, {"roller", EdgeBoundary::roller}, {"held", EdgeBoundary::held}};
 inline const std::vector<std::pair<std::string, StructureKind>> kind_names{

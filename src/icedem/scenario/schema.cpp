@@ -58,8 +58,10 @@ std::vector<Key> sheet_keys() {
        .paper = true},
       {.name = "ice.packing",
        .def = constant(std::string("square")),
-       .doc = "in-plane packing: `\"square\"` or `\"hexagonal\"` (rows D sqrt(3)/2 apart, every "
-              "other row shifted by D/2)",
+       .doc = "in-plane packing: `\"square\"`, `\"hexagonal\"` (rows D sqrt(3)/2 apart, every "
+              "other row shifted by D/2) or `\"random\"` (a dense isotropic random layer made "
+              "from `run.seed`, the same in every layer, bonded along its regular "
+              "triangulation; at least 2 D long and wide; see docs/models.md)",
        .to = in(&Scenario::ice, &IceScenario::packing)},
       {.name = "ice.size_dispersion",
        .def = constant(0.0),
