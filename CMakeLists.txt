@@ -20,6 +20,12 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# CGAL (header-only, Debian's libcgal-dev) for the regular triangulation of random sheets, used
+# in one translation unit only; its exact predicates need GMP and MPFR. The CGAL::CGAL target is
+# not linked: it would change the compile flags of the whole library.
+find_package(CGAL CONFIG REQUIRED)
+find_library(ICEDEM_GMP gmp REQUIRED)
+find_library(ICEDEM_MPFR mpfr REQUIRED)
 
 add_library(icedem_warnings INTERFACE)
 target_compile_options(icedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -31,11 +37,11 @@ if(ICEDEM_SANITIZE)
 endif()
 
 # the plotting scripts (run with Python) and the sweep's base scenario are built into the program
-file(READ apps/icedem/report.py ICEDEM_REPORT_SCRIPT)
-file(READ apps/icedem/sweep_plot.py ICEDEM_SWEEP_SCRIPT)
+file(READ src/icedem/run/report.py ICEDEM_REPORT_SCRIPT)
+file(READ src/icedem/run/sweep_plot.py ICEDEM_SWEEP_SCRIPT)
 file(READ scenarios/three-point-bending.toml ICEDEM_BENDING_SCENARIO)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/icedem/report.py
-             apps/icedem/sweep_plot.py scenarios/three-point-bending.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/icedem/run/report.py
+             src/icedem/run/sweep_plot.py scenarios/three-point-bending.toml)
 configure_file(src/icedem/run/builtin_files.cpp.in ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
                @ONLY)
 # the tool's own calibration fit (icedem calibrate sweep at its defaults) is built in
@@ -74,6 +80,8 @@ add_library(icedem_core STATIC
   src/icedem/analysis/load_analysis.cpp
   src/icedem/generate/sheet.cpp
   src/icedem/generate/bonding.cpp
+  src/icedem/generate/random_sheet.cpp
+  src/icedem/generate/triangulation.cpp
   src/icedem/generate/bench_sheet.cpp
   src/icedem/calibration/bending.cpp
   src/icedem/calibration/strength_fit.cpp
@@ -93,7 +101,7 @@ endif()
 target_compile_options(icedem_core PRIVATE -fno-math-errno)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3
-                      PRIVATE icedem_warnings)
+                      PRIVATE icedem_warnings ${ICEDEM_MPFR} ${ICEDEM_GMP})
 
 add_executable(icedem
   apps/icedem/main.cpp

@@ -1,4 +1,4 @@
-// `icedem calibrate sweep` (the bond-strength calibration of calibration/sweep.hpp, with its
+// `icedem calibrate sweep` (the bond-strength calibration of run/sweep.hpp, with its
 // plot) and `icedem calibrate bond-strength` (Eq. 6 of the paper with a fit).
 #include <fmt/format.h>
 
@@ -44,8 +44,9 @@ int run_sweep_command(SweepOpts& o) {
         "[{}/{}] {:.0f} s: L = {:.3g} m, {}\n", n, total, elapsed, c.size,
         c.error.empty() ? bending_result_line(c.scenario, c.result) : "failed: " + c.error);
   };
-  const SweepOutcome r = run_sweep(sweep, out, finished);
-  for (const std::string& note : r.notes) std::cerr << "icedem: note: " << note << "\n";
+  const SweepOutcome r = run_sweep(sweep, out, finished, [](const std::string& note) {
+    std::cerr << "icedem: note: " << note << "\n";
+  });
   std::cout << r.table;
   if (o.plot) {
     const std::string python = choose_python(o.python);

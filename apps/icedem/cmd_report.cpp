@@ -22,9 +22,9 @@ void add_report_command(CLI::App& app, Action& run) {
   cmd->add_flag("--force", o->force, "Replace an existing report folder");
   cmd->callback([o, &run] {
     run = [o] {
-      const int rc = write_report(*o);
-      if (rc != 0) return rc == exit_bad_input || rc > 128 ? rc : 1;
-      std::cout << fmt::format("report: {}\n", o->written.string());
+      const ReportResult r = write_report(*o);
+      if (r.status != 0) return r.status == exit_bad_input || r.status > 128 ? r.status : 1;
+      std::cout << fmt::format("report: {}\n", r.index.string());
       return 0;
     };
   });

@@ -1,5 +1,5 @@
 // `icedem run SCENARIO`, `icedem check SCENARIO` and `icedem analyze DIR`: the arguments, the
-// library's run (run/ice_run.hpp, calibration/bending_run.hpp) or analysis, and what is printed.
+// library's run (run/ice_run.hpp, run/bending_run.hpp) or analysis, and what is printed.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -161,8 +161,7 @@ int run_scenario(const RunOpts& o) {
 }  // namespace
 
 std::vector<Override> overrides_of(const ScenarioOptions& o) {
-  std::vector<Override> out;
-  for (const std::string& s : o.sets) out.push_back(parse_override(s));
+  std::vector<Override> out = parse_overrides(o.sets);
   if (!(o.duration >= 0.0 && std::isfinite(o.duration))) {
     throw InputError("", 0, "--duration", "must be a positive number of seconds");
   }

@@ -68,6 +68,8 @@ size_dispersion = 0.1
 position_jitter = 0.05
 [bond]
 tensile_strength = 1.5e5
+strength_distribution = "weibull"
+weibull_modulus = 5.0
 shear_strength = 2e5
 normal_stiffness = 3e6
 shear_stiffness = 3e5
@@ -164,6 +166,8 @@ stop_fraction = 0.4
 max_deflection = 0.01
 [bond]
 strength = 6e5
+strength_distribution = "normal"
+strength_cv = 0.2
 [run]
 duration = 1.0
 gravity = 0.0

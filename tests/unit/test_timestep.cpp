@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -127,4 +128,30 @@ TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {
     const std::string what = e.what();
     EXPECT_NE(what.find("particle 0 (2 particle(s) in all)"), std::string::npos) << what;
   }
+}
+
+TEST(TimeStep, ChooseTimeStepSetsTheAutomaticOrTheRequestedStep) {
+  // automatic: the estimate's step
+  auto a = touching_bonded_pair();
+  const TimeStepEstimate est = choose_time_step(*a, 0.0, 0.5, false, "model");
+  EXPECT_DOUBLE_EQ(a->dt(), est.dt);
+  EXPECT_GT(est.critical, est.dt);
+  // requested below the limit: used as it is
+  auto b = touching_bonded_pair();
+  (void)choose_time_step(*b, 0.5 * est.critical, 0.5, false, "model");
+  EXPECT_DOUBLE_EQ(b->dt(), 0.5 * est.critical);
+  // above the limit: refused, naming what was asked, the limit and the automatic choice
+  auto c = touching_bonded_pair();
+  try {
+    (void)choose_time_step(*c, 3.0 * est.critical, 0.5, false, "beam");
+    FAIL() << "a step above the stability limit was accepted";
+  } catch (const UnstableTimeStep& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("exceeds this beam's stability limit"), std::string::npos) << what;
+    EXPECT_NE(what.find(fmt::format("{:.4g} s", est.critical)), std::string::npos) << what;
+  }
+  // ... unless allowed
+  auto d = touching_bonded_pair();
+  (void)choose_time_step(*d, 3.0 * est.critical, 0.5, true, "beam");
+  EXPECT_DOUBLE_EQ(d->dt(), 3.0 * est.critical);
 }

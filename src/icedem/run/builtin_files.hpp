@@ -6,8 +6,8 @@
 
 namespace icedem {
 
-extern const std::string_view report_script;          // apps/icedem/report.py
-extern const std::string_view sweep_plot_script;      // apps/icedem/sweep_plot.py
+extern const std::string_view report_script;          // src/icedem/run/report.py
+extern const std::string_view sweep_plot_script;      // src/icedem/run/sweep_plot.py
 extern const std::string_view bending_scenario_text;  // scenarios/three-point-bending.toml
 
 }  // namespace icedem

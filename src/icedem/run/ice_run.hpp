@@ -3,7 +3,7 @@
 // VTK snapshots, checkpoints), the rule for resuming from a checkpoint with output identical to
 // an uninterrupted run, the definition of the ice load and its running maximum, and summary.json.
 // A command (or a script) chooses what to print: the run reports progress through a callback
-// and stops when asked to (a signal handler's flag, a Ctrl-C in Python).
+// and stops when asked to (e.g. the flag a signal handler sets).
 #pragma once
 
 #include <chrono>

@@ -48,7 +48,7 @@ class RemoveOnExit {
 
 }  // namespace
 
-int write_report(const ReportOptions& o) {
+ReportResult write_report(const ReportOptions& o) {
   const fs::path dir = o.dir;
   for (const char* needed : {"scenario.resolved.toml", "summary.json"}) {
     if (!fs::exists(dir / needed)) {
@@ -89,7 +89,7 @@ int write_report(const ReportOptions& o) {
   const fs::path tmp = tmpl;
   RemoveOnExit cleanup(tmp);
   const int rc = run_script(choose_python(o.python), report_script, {dir.string(), tmp.string()});
-  if (rc != 0) return rc;
+  if (rc != 0) return {rc, {}};
   if (!fs::exists(tmp / "index.html")) {
     throw std::runtime_error("the report script ended without writing index.html");
   }
@@ -110,8 +110,7 @@ int write_report(const ReportOptions& o) {
     fs::rename(tmp, out);
   }
   cleanup.release();
-  o.written = out / "index.html";
-  return 0;
+  return {0, out / "index.html"};
 }
 
 }  // namespace icedem

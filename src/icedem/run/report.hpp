@@ -13,12 +13,15 @@ struct ReportOptions {
   std::string out;     // the report folder; "": DIR/report
   std::string python;  // the interpreter; "": choose_python's choice
   bool force = false;  // replace an existing report folder (one of index.html and PNGs only)
-  mutable std::filesystem::path written;  // set to the index.html written
 };
 
-// Returns 0 when the report is written, else the script's exit status (2: bad input, > 128: a
-// signal). Throws InputError for a folder without a run or analysis or an --out that cannot be
+struct ReportResult {
+  int status = 0;               // 0, or the script's exit status (2: bad input, > 128: a signal)
+  std::filesystem::path index;  // the index.html written (when status is 0)
+};
+
+// Throws InputError for a folder without a run or analysis or an --out that cannot be
 // (re)placed, std::runtime_error when the script cannot be run.
-int write_report(const ReportOptions& o);
+ReportResult write_report(const ReportOptions& o);
 
 }  // namespace icedem

@@ -51,9 +51,9 @@ std::string settings_text(const Scenario& s) {
   return fmt::format(
       "{} packing, bond Kn = {:.4g} N/m, Ks = {:.4g} N/m, contact Kn = {:.4g} N/m, friction "
       "{:.3g}, span = {:.3g} x thickness, quasi-static periods {:.3g}",
-      s.ice.packing == Packing::square ? "square" : "hexagonal", s.bond.normal_stiffness,
-      s.bond.shear_stiffness, s.contact.normal_stiffness, s.contact.friction,
-      s.bending.span / s.ice.thickness, s.bending.quasi_static_periods);
+      packing_name(s.ice.packing), s.bond.normal_stiffness, s.bond.shear_stiffness,
+      s.contact.normal_stiffness, s.contact.friction, s.bending.span / s.ice.thickness,
+      s.bending.quasi_static_periods);
 }
 
 std::string sweep_table(const std::vector<SweepCase>& cases, const StrengthFit& fit, double bond0) {
@@ -120,12 +120,6 @@ std::string sweep_csv(const std::vector<SweepCase>& cases, const StrengthFit* fi
   return csv;
 }
 
-std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
-  std::vector<Override> out;
-  for (const std::string& s : sets) out.push_back(parse_override(s));
-  return out;
-}
-
 }  // namespace
 
 Sweep plan_sweep(const SweepOptions& o) {
@@ -156,7 +150,7 @@ Sweep plan_sweep(const SweepOptions& o) {
     t << in.rdbuf();
     base_text = t.str();
   }
-  const std::vector<Override> user = overrides_of(o.sets);
+  const std::vector<Override> user = parse_overrides(o.sets);
   for (const Override& ov : user) {
     for (const char* key : {"ice.thickness", "ice.width", "ice.particle_diameter", "kind"}) {
       if (ov.key == key) {
@@ -213,7 +207,8 @@ void prepare_sweep_folder(const fs::path& out, bool force) {
 }
 
 SweepOutcome run_sweep(Sweep& sweep, const fs::path& out,
-                       const std::function<void(int, int, double, const SweepCase&)>& finished) {
+                       const std::function<void(int, int, double, const SweepCase&)>& finished,
+                       const std::function<void(const std::string&)>& note) {
   std::vector<SweepCase>& cases = sweep.cases;
   const int jobs = sweep.jobs;
   const SweepOptions& o = sweep.options;
@@ -267,8 +262,9 @@ SweepOutcome run_sweep(Sweep& sweep, const fs::path& out,
   std::vector<double> x, y;
   for (const SweepCase& c : cases) {
     if (!c.result.failed) {
-      outcome.notes.push_back(fmt::format("case {} did not fail ({}); left out of the fit", c.name,
-                                          c.result.stop_reason));
+      if (note)
+        note(fmt::format("case {} did not fail ({}); left out of the fit", c.name,
+                         c.result.stop_reason));
       continue;
     }
     x.push_back(modelled_ratio(c));

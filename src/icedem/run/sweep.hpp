@@ -17,8 +17,7 @@
 namespace icedem {
 
 struct SweepOptions {
-  std::string scenario;  // base bending scenario file; "": `builtin_scenario`
-  std::string_view builtin_scenario;
+  std::string scenario;                      // base bending scenario file; "": the built-in one
   std::vector<std::string> sets;             // KEY=VALUE overrides of every case
   std::vector<double> sizes{0.1, 0.2, 0.3};  // L = b = h [m]
   std::vector<double> ratios{1.0,     1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 5,
@@ -40,9 +39,6 @@ struct Sweep {
   std::string base_name;  // where the base scenario came from
   int jobs = 1;
   std::vector<SweepCase> cases;
-  [[nodiscard]] double bond_strength() const {
-    return cases.front().scenario.bond.tensile_strength;
-  }
 };
 
 // Reads every case (and builds its test) before anything runs. Throws InputError naming the
@@ -51,8 +47,7 @@ Sweep plan_sweep(const SweepOptions& o);
 
 struct SweepOutcome {
   StrengthFit fit;
-  std::string table;               // sweep.md
-  std::vector<std::string> notes;  // cases left out of the fit, and why
+  std::string table;  // sweep.md
 };
 
 // Makes `out` ready for a sweep's results: an earlier sweep's folder is replaced only with
@@ -60,10 +55,12 @@ struct SweepOutcome {
 void prepare_sweep_folder(const std::filesystem::path& out, bool force);
 
 // Runs the tests into `out` (prepared by prepare_sweep_folder); `finished(done, total,
-// elapsed_s, case)` is called as each test ends (from the worker threads, one at a time). Throws
+// elapsed_s, case)` is called as each test ends (from the worker threads, one at a time), and
+// `note(text)` for each test left out of the fit (before the fit is made). Throws
 // std::runtime_error when a test or the fit fails (sweep.csv is written first).
 SweepOutcome run_sweep(Sweep& sweep, const std::filesystem::path& out,
-                       const std::function<void(int, int, double, const SweepCase&)>& finished);
+                       const std::function<void(int, int, double, const SweepCase&)>& finished,
+                       const std::function<void(const std::string&)>& note);
 
 // Draws sweep.png from a sweep folder's results with the built-in sweep_plot.py; returns the
 // script's exit status.

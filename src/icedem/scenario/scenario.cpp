@@ -522,6 +522,13 @@ Override parse_override(const std::string& text) {
   return o;
 }
 
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  out.reserve(texts.size());
+  for (const std::string& t : texts) out.push_back(parse_override(t));
+  return out;
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& file,
                         const std::vector<Override>& overrides) {
   toml::table root;

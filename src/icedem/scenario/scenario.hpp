@@ -181,6 +181,8 @@ struct Override {
   std::string key, value;
 };
 Override parse_override(const std::string& text);  // throws InputError for a malformed one
+// Each "KEY=VALUE" of --set options, in order.
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 
 // Reads, overrides and validates a scenario. Throws InputError.
 Scenario load_scenario(const std::string& file, const std::vector<Override>& overrides = {});

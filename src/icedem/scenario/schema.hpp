@@ -31,10 +31,9 @@ struct Target {
 
 // The member a key fills; its type gives the key's value kind (a number, an optional number, an
 // integer, true/false, a string, [x, y, z] or one of an enumeration's names).
-using Slot =
-    std::variant<double*, std::optional<double>*, std::uint64_t*, int*, bool*, std::string*, Vec3*,
-                 Packing*, MassModel*, EdgeBoundary*, StructureKind*, ScenarioKind*,
-                 StrengthDistribution*>;
+using Slot = std::variant<double*, std::optional<double>*, std::uint64_t*, int*, bool*,
+                          std::string*, Vec3*, Packing*, MassModel*, EdgeBoundary*, StructureKind*,
+                          ScenarioKind*, StrengthDistribution*>;
 
 // A value as declared or written: numbers, integers, booleans, strings (also an enumeration's
 // name, and "auto") and vectors.
