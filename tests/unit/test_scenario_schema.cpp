@@ -64,6 +64,7 @@ thickness = 0.03
 particle_diameter = 0.03
 density = 910.0
 packing = "hexagonal"
+mass_model = "solid"
 size_dispersion = 0.1
 position_jitter = 0.05
 [bond]
@@ -93,6 +94,7 @@ level = 0.01
 drag = 0.5
 rotational_drag = 0.02
 added_mass = 0.5
+plate_added_mass = true
 current = [0.1, 0.0, 0.0]
 [structure.cone]
 kind = "cone"

@@ -127,7 +127,18 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
           p.x += spec.position_jitter * d * uniform_pm1(gen);
           p.y += spec.position_jitter * d * uniform_pm1(gen);
         }
-        const std::uint32_t k = ps.add(p, radius, spec.density);
+        ps.add(p, radius, spec.density);
+      }
+    }
+  }
+  // each particle's cell, in a pass of its own: the positions above are computed exactly as
+  // they always were (a product shared with them would change how a build with fused
+  // multiply-add rounds them)
+  for (std::uint32_t k = info.first, l = 0; l < static_cast<std::uint32_t>(info.layers); ++l) {
+    for (int r = 0; r < info.rows; ++r) {
+      const bool shifted = hex && (r % 2 == 1);
+      const int cols = shifted ? info.columns - 1 : info.columns;
+      for (int c = 0; c < cols; ++c, ++k) {
         const double site = spec.origin.x + (c + (shifted ? 0.5 : 0.0)) * d;
         const double left = c == 0 ? x_lo : site - 0.5 * d;
         const double right = c + 1 == cols ? x_hi : site + 0.5 * d;

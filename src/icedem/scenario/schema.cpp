@@ -71,7 +71,8 @@ std::vector<Key> sheet_keys() {
               "thickness, a prism that weighs and floats as solid ice (buoyancy linear in the "
               "immersion; contacts stay those of the spheres; see docs/models.md)",
        .to = in(&Scenario::ice, &IceScenario::mass_model),
-       .read_by = sheet_runs},
+       .read_by = sheet_runs,
+       .write = Key::unless_default},
       {.name = "ice.size_dispersion",
        .def = constant(0.0),
        .range = half_open(0.0, 0.5),
@@ -348,7 +349,8 @@ std::vector<Key> sheet_keys() {
               "vertical inertia only; needs `ice.mass_model = \"solid\"` and a lattice whose "
               "rigidity is known (square, or one hexagonal layer)",
        .to = in(&Scenario::water, &WaterScenario::plate_added_mass),
-       .read_by = sheet_runs},
+       .read_by = sheet_runs,
+       .write = Key::unless_default},
       {.name = "water.current",
        .dim = Dim::velocity,
        .def = constant(Vec3{}),

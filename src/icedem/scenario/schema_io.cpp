@@ -198,7 +198,11 @@ std::optional<Value> resolved_value(Target& t, const Key& k, ScenarioKind kind) 
   const Default& d = default_of(k, kind);
   if (v && k.write == Key::unless_default && d.kind == Default::constant) {
     const auto* s = std::get_if<std::string>(&*v);
-    if (s != nullptr && *s == std::get<std::string>(d.value)) return std::nullopt;
+    const auto* ds = std::get_if<std::string>(&d.value);
+    if (s != nullptr && ds != nullptr && *s == *ds) return std::nullopt;
+    const auto* b = std::get_if<bool>(&*v);
+    const auto* db = std::get_if<bool>(&d.value);
+    if (b != nullptr && db != nullptr && *b == *db) return std::nullopt;
   }
   return v;
 }
