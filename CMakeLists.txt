@@ -44,9 +44,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/icedem/run/re
              src/icedem/run/sweep_plot.py scenarios/three-point-bending.toml)
 configure_file(src/icedem/run/builtin_files.cpp.in ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
                @ONLY)
-# the tool's own calibration fit (icedem calibrate sweep at its defaults) is built in
-file(READ data/calibration/fit.json ICEDEM_BUILTIN_FIT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/calibration/fit.json)
+# the tool's own calibration fits (icedem calibrate sweep for each packing and strength scatter,
+# docs/models.md) are built in
+set(ICEDEM_FIT_FILES fit.json fit-hexagonal.json fit-random.json fit-random-weibull5.json)
+set(ICEDEM_BUILTIN_FITS "")
+foreach(fit_file ${ICEDEM_FIT_FILES})
+  file(READ data/calibration/${fit_file} fit_text)
+  string(APPEND ICEDEM_BUILTIN_FITS
+         "    {\"data/calibration/${fit_file}\", R\"icedem_fit(${fit_text})icedem_fit\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/calibration/${fit_file})
+endforeach()
 configure_file(src/icedem/calibration/builtin_fit.cpp.in
                ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp @ONLY)
 configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/version.hpp @ONLY)

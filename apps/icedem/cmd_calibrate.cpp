@@ -34,9 +34,10 @@ int run_sweep_command(SweepOpts& o) {
   prepare_sweep_folder(out, o.force);
   if (!o.quiet) {
     std::cerr << fmt::format(
-        "icedem calibrate sweep: {} bending tests ({} sizes x {} ratios), {} "
+        "icedem calibrate sweep: {} bending tests ({} sizes x {} ratios x {} seeds), {} "
         "at a time, into {}\n",
-        sweep.cases.size(), o.sweep.sizes.size(), o.sweep.ratios.size(), sweep.jobs, out.string());
+        sweep.cases.size(), o.sweep.sizes.size(), o.sweep.ratios.size(), o.sweep.seeds.size(),
+        sweep.jobs, out.string());
   }
   const auto finished = [&o](int n, int total, double elapsed, const SweepCase& c) {
     if (o.quiet) return;
@@ -66,8 +67,8 @@ int run_sweep_command(SweepOpts& o) {
 // icedem calibrate bond-strength
 
 struct BondOpts {
-  std::string flexural, fit;
-  double ratio = 0.0;
+  std::string flexural, fit, packing = "square";
+  double ratio = 0.0, weibull_modulus = 0.0, size_dispersion = 0.0;
 };
 
 int bond_strength(const BondOpts& o) {
@@ -77,7 +78,24 @@ int bond_strength(const BondOpts& o) {
   }
   StrengthFit fit;
   try {
-    fit = o.fit.empty() ? builtin_strength_fit() : read_strength_fit(o.fit);
+    if (o.fit.empty()) {
+      const StrengthFit* builtin =
+          find_builtin_fit(o.packing, o.size_dispersion,
+                           o.weibull_modulus > 0.0 ? "weibull" : "constant", o.weibull_modulus);
+      if (builtin == nullptr) {
+        throw InputError("", 0, "--packing",
+                         fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
+                                     "with {}",
+                                     o.packing, o.size_dispersion,
+                                     o.weibull_modulus > 0.0
+                                         ? fmt::format("Weibull bond strengths of modulus {}",
+                                                       o.weibull_modulus)
+                                         : std::string("identical bond strengths")));
+      }
+      fit = *builtin;
+    } else {
+      fit = read_strength_fit(o.fit);
+    }
   } catch (const std::runtime_error& e) {
     throw InputError("", 0, "--fit", e.what());
   }
@@ -93,13 +111,18 @@ int bond_strength(const BondOpts& o) {
   j["diameter_ratio"] = o.ratio;
   j["fitted_flexural_strength_Pa"] = fit.at(o.ratio);
   j["rule"] = "bond strength = reference bond strength / fitted sigma_f(D/h) x ice sigma_f (Eq. 6)";
-  j["fit"] = {{"a_Pa", fit.a},
+  j["fit"] = {{"packing", fit.packing},
+              {"size_dispersion", fit.size_dispersion},
+              {"strength_distribution", fit.strength_distribution},
+              {"strength_shape", fit.strength_shape},
+              {"a_Pa", fit.a},
               {"b", fit.b},
               {"c_Pa", fit.c},
               {"reference_bond_strength_Pa", fit.reference_bond_strength},
               {"min_diameter_ratio", fit.min_ratio},
               {"max_diameter_ratio", fit.max_ratio},
               {"rms_residual_Pa", fit.rms_residual},
+              {"spread_Pa", fit.spread},
               {"settings", fit.settings},
               {"source", fit.source}};
   std::cout << j.dump(2) << "\n";
@@ -127,6 +150,13 @@ void add_calibrate_command(CLI::App& app, Action& run) {
       ->capture_default_str();
   sw->add_option("--ratios", o->sweep.ratios, "Diameter ratios D/h (default 1, 1/2, ..., 1/10)")
       ->delimiter(',');
+  sw->add_option("--seeds", o->sweep.seeds,
+                 "run.seed of the tests: each (size, ratio) case once per seed (default 1)")
+      ->delimiter(',');
+  sw->add_option("--min-width", o->sweep.min_width,
+                 "Specimen width b = max(L, this x D) (default: 1 for the lattices, 10 for random "
+                 "packing)")
+      ->check(CLI::NonNegativeNumber);
   sw->add_option("--jobs", o->sweep.jobs, "Tests run at once (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
   sw->add_flag("--force", o->force, "Replace the output folder of an earlier sweep");
@@ -142,7 +172,17 @@ void add_calibrate_command(CLI::App& app, Action& run) {
       ->required();
   bs->add_option("--diameter-ratio", b->ratio, "D/h: particle diameter / ice thickness")
       ->required();
-  bs->add_option("--fit", b->fit, "fit.json of a sweep (default: the built-in fit)");
+  bs->add_option("--fit", b->fit, "fit.json of a sweep (default: the built-in fit of --packing)");
+  bs->add_option("--packing", b->packing, "Packing of the built-in fit")
+      ->check(CLI::IsMember({"square", "hexagonal", "random"}))
+      ->capture_default_str();
+  bs->add_option("--size-dispersion", b->size_dispersion,
+                 "Built-in fit for this ice.size_dispersion (default 0)")
+      ->check(CLI::Range(0.0, 0.5));
+  bs->add_option("--weibull-modulus", b->weibull_modulus,
+                 "Built-in fit for Weibull-scattered bond strengths of this modulus (default: "
+                 "identical bonds)")
+      ->check(CLI::NonNegativeNumber);
   bs->callback([b, &run] { run = [b] { return bond_strength(*b); }; });
 }
 

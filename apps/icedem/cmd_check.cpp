@@ -43,7 +43,11 @@ std::string plate_lines(const Model& m, const Scenario& s) {
   for (std::uint32_t p = m.sheet.first; p < m.sheet.first + m.sheet.count; ++p) mass += ps.m[p];
   const double d = s.ice.particle_diameter;
   const double row_pitch = s.ice.packing == Packing::hexagonal ? d * std::sqrt(3.0) / 2.0 : d;
-  const double area = m.sheet.columns * d * m.sheet.rows * row_pitch;
+  // the sheet's rectangle (random packing: lo and hi are it shrunk by D/2)
+  const bool random = s.ice.packing == Packing::random;
+  const double extent_x = random ? m.sheet.hi.x - m.sheet.lo.x + d : m.sheet.columns * d;
+  const double extent_y = random ? m.sheet.hi.y - m.sheet.lo.y + d : m.sheet.rows * row_pitch;
+  const double area = extent_x * extent_y;
   const double h = s.ice.thickness, e = s.analysis.elastic_modulus, nu = s.analysis.poisson_ratio;
   const double ice_rigidity = e * h * h * h / (12.0 * (1.0 - nu * nu));
   const double foundation = s.water.density * s.run.gravity;
@@ -54,15 +58,19 @@ std::string plate_lines(const Model& m, const Scenario& s) {
   std::string out = fmt::format(
       "# mass model {}: {:.4g} kg/m^2 over the sheet's {:.4g} m x {:.4g} m (solid ice of "
       "ice.thickness: {:.4g} kg/m^2)\n",
-      s.ice.mass_model == MassModel::solid ? "solid" : "sphere", mass / area, m.sheet.columns * d,
-      m.sheet.rows * row_pitch, s.ice.density * h);
+      s.ice.mass_model == MassModel::solid ? "solid" : "sphere", mass / area, extent_x, extent_y,
+      s.ice.density * h);
   const char* which = s.ice.packing == Packing::square ? "square lattice, bending along the rows"
                                                        : "hexagonal lattice, isotropic";
   if (m.plate_rigidity) {
     out += fmt::format("# plate rigidity of the sheet D_p = {:.4g} N m ({}), l_c = {}\n",
                        *m.plate_rigidity, which, length(*m.plate_rigidity));
   } else {
-    out += "# plate rigidity of the sheet: no lattice theory for several hexagonal layers\n";
+    out += random ? "# plate rigidity of the sheet: no lattice theory for random packing (the "
+                    "bending tests of tools/isotropy.py measure it, docs/models.md)\n"
+                  : fmt::format("# plate rigidity of the sheet: no lattice theory for {} {} "
+                                "layers\n",
+                                m.sheet.layers, packing_name(s.ice.packing));
   }
   out += fmt::format(
       "# the ice it stands for (analysis.elastic_modulus {:.4g} Pa, poisson_ratio {:.3g}): "

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <variant>
 
 #include "icedem/calibration/bending.hpp"
 #include "icedem/models/damping.hpp"
@@ -201,6 +202,104 @@ TEST(Bending, RejectsWhatCannotBeTested) {
   EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
   spec.allow_unstable_time_step = true;
   EXPECT_NO_THROW(BendingTest{spec});
+  spec = beam(0.1, 2);
+  spec.orientation_deg = 30.0;  // only a cut beam has an orientation
+  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace icedem
+
+namespace icedem {
+namespace {
+
+// --- cut beams and loading through the particles ----------------------------------------------
+
+TEST(BendingCut, ASquareBeamCutAlongItsRowsIsTheGeneratedOne) {
+  // three rows (an odd number: the rows sit at 0 and +-D, inside the cut's +-b/2), one layer
+  BendingSpec made = beam(0.1, 1);
+  made.beam.width = 0.3;
+  BendingSpec cut = made;
+  cut.cut = true;
+  const BendingResult a = run(made), b = run(cut);
+  EXPECT_EQ(b.particles, a.particles);
+  EXPECT_EQ(b.bonds, a.bonds);
+  EXPECT_NEAR(b.width, a.width, 1e-12);
+  EXPECT_NEAR(b.peak_force, a.peak_force, 1e-6 * a.peak_force);
+  EXPECT_NEAR(b.slope, a.slope, 1e-6 * a.slope);
+}
+
+TEST(BendingCut, KeepsTheParticlesInTheRectangleAtAnyAngle) {
+  // a square lattice cut at 45 degrees: its sites lie on a grid turned by 45 degrees, so the cut
+  // holds about (L b / D^2) of them, and only bonds between kept particles
+  BendingSpec s = beam(0.032, 1, 20.0);
+  s.beam.width = 12 * 0.032;
+  s.cut = true;
+  s.orientation_deg = 45.0;
+  const BendingTest t(s);
+  const ParticleStore& ps = t.sim().particles;
+  const double half_l = 0.5 * 21 * 0.032, half_b = 0.5 * 12 * 0.032;
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    EXPECT_LE(std::fabs(ps.x[p].x), half_l + 1e-9);
+    EXPECT_LE(std::fabs(ps.x[p].y), half_b + 1e-9);
+  }
+  EXPECT_NEAR(static_cast<double>(ps.size()), 21.0 * 12.0, 0.1 * 21.0 * 12.0);
+  const BondStore& b = t.sim().bonds;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    ASSERT_LT(b.i[k], b.j[k]);
+    ASSERT_LT(b.j[k], ps.size());
+    // the lattice's bonds join nearest neighbours, D apart, now along the +-45 degree lines
+    const Vec3 e = ps.x[b.j[k]] - ps.x[b.i[k]];
+    EXPECT_NEAR(std::fabs(e.x), 0.032 / std::sqrt(2.0), 1e-9);
+    EXPECT_NEAR(std::fabs(e.y), 0.032 / std::sqrt(2.0), 1e-9);
+  }
+}
+
+TEST(BendingKinematic, LoadingThroughTheParticlesMatchesTheRodsWhereTheyAgree) {
+  // one layer: the chain of bonds is statically determinate, sigma_f = 6 pi / 32 S / (S - D)
+  // sigma_b either way; four layers within 2 % (the rods press on the outer layers only)
+  BendingSpec rods = beam(0.1, 1);
+  BendingSpec kin = rods;
+  kin.kinematic = true;
+  const BendingResult a = run(rods), b = run(kin);
+  EXPECT_NEAR(b.flexural_strength, a.flexural_strength, 1e-3 * a.flexural_strength);
+  EXPECT_NEAR(b.flexural_strength / 0.6e6, 6.0 * std::numbers::pi / 32.0 * 0.6 / 0.5, 0.01);
+  EXPECT_NEAR(b.slope, a.slope, 0.01 * a.slope);
+  BendingSpec rods4 = beam(0.1, 4);
+  BendingSpec kin4 = rods4;
+  kin4.kinematic = true;
+  const BendingResult c = run(rods4), e = run(kin4);
+  EXPECT_NEAR(e.flexural_strength, c.flexural_strength, 0.02 * c.flexural_strength);
+  EXPECT_NEAR(e.slope, c.slope, 0.02 * c.slope);
+}
+
+TEST(BendingKinematic, RodsClearTheLargestSpheresOfADispersedBeam) {
+  // with a size dispersion the rods start at the lowest and highest particle surface: no
+  // particle starts in contact with them deeper than round-off
+  BendingSpec s = beam(0.032, 1, 20.0);
+  s.beam.width = 12 * 0.032;
+  s.beam.packing = Packing::random;
+  s.beam.size_dispersion = 0.2;
+  const BendingTest t(s);
+  const ParticleStore& ps = t.sim().particles;
+  double touching = 0.0;  // the largest overlap of a particle with a rod at the start
+  for (const Structure& st : t.sim().structures) {
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+      std::visit(
+          [&](const auto& shape) {
+            WallHit hits[std::decay_t<decltype(shape)>::max_hits];
+            const int n = shape.contacts(ps.x[p] - st.position, ps.r[p], hits);
+            for (int h = 0; h < n; ++h) touching = std::max(touching, hits[h].overlap);
+          },
+          st.shape);
+    }
+  }
+  EXPECT_LT(touching, 1e-12);
+  // and the rods do touch the beam: the largest spheres reach them to round-off
+  double lowest = 1.0;
+  for (std::size_t p = 0; p < ps.size(); ++p) lowest = std::min(lowest, ps.x[p].z - ps.r[p]);
+  EXPECT_LT(lowest, 0.0);  // below the layer's nominal bottom: a sphere larger than D
+  EXPECT_NEAR(t.sim().structures[0].position.z + 0.5 * s.support_diameter, lowest, 1e-12);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // Scenario files of the three-point bending kind, and ice.flexural_strength: the bond strength
 // derived by the calibration fit (the paper's Eq. 6) and recorded in the resolved file.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
@@ -131,6 +133,36 @@ TEST(FlexuralStrength, DerivesTheBondStrengthWithTheBuiltInFit) {
   EXPECT_FALSE(back.bond.derived.has_value());
 }
 
+TEST(FlexuralStrength, TakesTheBuiltInFitOfTheSheetsPackingAndScatter) {
+  // the faithful sheet: random packing, size dispersion 0.2, Weibull bonds of modulus 5
+  const auto derived = [](const std::string& extra_ice, const std::string& bond) {
+    std::string text = sheet;
+    text.insert(text.find("[structure]"), extra_ice);
+    return parse_scenario(text + bond, "s.toml").bond.tensile_strength;
+  };
+  for (const auto& [packing, dispersion, dist, shape] :
+       {std::tuple{"random", 0.2, "weibull", 5.0}, std::tuple{"random", 0.2, "constant", 0.0},
+        std::tuple{"hexagonal", 0.0, "constant", 0.0}}) {
+    const StrengthFit* fit = find_builtin_fit(packing, dispersion, dist, shape);
+    ASSERT_NE(fit, nullptr) << packing << " " << dist;
+    EXPECT_EQ(fit->packing, packing);
+    const std::string ice = fmt::format("packing = \"{}\"\nsize_dispersion = {}\n", packing,
+                                        dispersion);
+    const std::string bond =
+        shape > 0.0 ? fmt::format("[bond]\nstrength_distribution = \"{}\"\nweibull_modulus = {}\n",
+                                  dist, shape)
+                    : "";
+    EXPECT_DOUBLE_EQ(derived(ice, bond), fit->reference_bond_strength / fit->at(1.0) * 60.6e3)
+        << packing << " " << dist;
+  }
+  // the built-in fits: the square one first, each for its own sheet
+  ASSERT_EQ(builtin_strength_fits().size(), 4u);
+  EXPECT_EQ(&builtin_strength_fits().front(), &builtin_strength_fit());
+  EXPECT_EQ(find_builtin_fit("square", 0.0, "constant", 0.0), &builtin_strength_fit());
+  EXPECT_EQ(find_builtin_fit("random", 0.0, "constant", 0.0), nullptr);
+  EXPECT_EQ(find_builtin_fit("random", 0.2, "weibull", 4.0), nullptr);
+}
+
 TEST(FlexuralStrength, UsesTheFitOfASweepGivenAsIceCalibration) {
   const testing::TempDir dir;
   StrengthFit f;
@@ -175,12 +207,35 @@ TEST(FlexuralStrength, ErrorsNameTheKey) {
               alone.find("[structure]") - alone.find("flexural_strength"));
   alone.insert(alone.find("[structure]"), "calibration = \"fit.json\"\n[bond]\nstrength = 1e5\n");
   expect(alone, "ice.calibration", "which is not given");
+  // a fit of another packing, another size dispersion or another strength scatter
+  const testing::TempDir dir;
+  const std::string square_fit = (dir.path() / "square.json").string();
+  std::ofstream(square_fit) << strength_fit_json(builtin_strength_fit());
   std::string hexagonal = sheet;
-  hexagonal.insert(hexagonal.find("[structure]"), "packing = \"hexagonal\"\n");
+  hexagonal.insert(hexagonal.find("[structure]"),
+                   "packing = \"hexagonal\"\ncalibration = \"" + square_fit + "\"\n");
   expect(hexagonal, "ice.flexural_strength", "this sheet has hexagonal packing");
+  std::string scattered = sheet;
+  scattered.insert(scattered.find("[structure]"), "calibration = \"" + square_fit + "\"\n");
+  scattered += "[bond]\nstrength_distribution = \"weibull\"\nweibull_modulus = 5\n";
+  expect(scattered, "ice.calibration", "was made with identical bond strengths");
+  std::string dispersed = sheet;
+  dispersed.insert(dispersed.find("[structure]"),
+                   "size_dispersion = 0.2\ncalibration = \"" + square_fit + "\"\n");
+  expect(dispersed, "ice.calibration", "ice.size_dispersion = 0");
+  // no fit is built in for a random sheet of equal discs
+  std::string equal = sheet;
+  equal.insert(equal.find("[structure]"), "packing = \"random\"\n");
+  expect(equal, "ice.flexural_strength", "no calibration fit is built in");
   std::string negative = sheet;
   negative.replace(negative.find("\"60.6 kPa\""), 10, "-5.0");
   expect(negative, "ice.flexural_strength", "must be positive");
+  std::string shaft = sheet;
+  shaft.insert(shaft.find("velocity = 0.2"), "shaft_height = -0.1\n");
+  expect(shaft, "structure.shaft_height", "must not be negative");
+  expect("kind = \"three_point_bending\"\n[ice]\nwidth = 0.1\nthickness = 0.1\n"
+         "particle_diameter = 0.05\n[bending]\norientation_deg = 30\n[bond]\nstrength = 6e5\n",
+         "bending.orientation_deg", "set bending.cut = true");
 }
 
 }  // namespace

@@ -105,6 +105,7 @@ waterline_diameter = 0.2
 cone_angle_deg = 50.0
 top_diameter = 0.08
 height = 0.3
+shaft_height = 0.2
 position = [-0.2, 0.0, 0.0]
 [structure.pile]
 kind = "cylinder"
@@ -166,6 +167,9 @@ platen_speed = 0.001
 quasi_static_periods = 10.0
 stop_fraction = 0.4
 max_deflection = 0.01
+cut = true
+orientation_deg = 30.0
+kinematic = true
 [bond]
 strength = 6e5
 strength_distribution = "normal"

@@ -39,9 +39,28 @@ TEST(StrengthFit, LeastSquaresWithNoise) {
   EXPECT_NEAR(f.rms_residual, 1e3, 0.2e3);
 }
 
-TEST(StrengthFit, NeedsThreeDifferentRatios) {
+TEST(StrengthFit, NeedsOneOrThreeDifferentRatios) {
   EXPECT_THROW(fit_strength({0.5, 0.5, 1.0}, {1.0, 2.0, 3.0}, 1.0), std::invalid_argument);
   EXPECT_THROW(fit_strength({0.5, 1.0}, {1.0, 2.0}, 1.0), std::invalid_argument);
+  EXPECT_THROW(fit_strength({}, {}, 1.0), std::invalid_argument);
+}
+
+TEST(StrengthFit, OneRatioIsTheMeanThere) {
+  // repeated tests at one D/h (random sheets, several seeds): sigma_f = their mean, a = 0
+  const StrengthFit f = fit_strength({1.0, 1.0, 1.0, 1.0}, {1.0e5, 1.2e5, 0.9e5, 1.1e5}, 0.6e6);
+  EXPECT_DOUBLE_EQ(f.a, 0.0);
+  EXPECT_NEAR(f.c, 1.05e5, 1e-9);
+  EXPECT_NEAR(f.at(1.0), 1.05e5, 1e-9);
+  EXPECT_EQ(f.min_ratio, 1.0);
+  EXPECT_EQ(f.max_ratio, 1.0);
+  EXPECT_NEAR(f.rms_residual, std::sqrt((0.05 * 0.05 + 0.15 * 0.15 + 0.15 * 0.15 + 0.05 * 0.05) / 4) * 1e5,
+              1e-6);
+  EXPECT_NEAR(f.max_residual, 0.15e5, 1e-6);
+  EXPECT_NEAR(f.bond_strength(60.6e3, 1.0), 0.6e6 / 1.05e5 * 60.6e3, 1e-6);
+  // and the pooled spread of those tests is their standard deviation
+  EXPECT_NEAR(pooled_spread({1.0, 1.0, 1.0, 1.0}, {1.0e5, 1.2e5, 0.9e5, 1.1e5}),
+              std::sqrt((0.05 * 0.05 + 0.15 * 0.15 + 0.15 * 0.15 + 0.05 * 0.05) / 3) * 1e5, 1e-6);
+  EXPECT_EQ(pooled_spread({0.5, 1.0}, {1.0, 2.0}), 0.0);
 }
 
 TEST(StrengthFit, EquationSixWithThePapersFit) {

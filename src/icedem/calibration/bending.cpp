@@ -107,6 +107,72 @@ std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double
   return std::nullopt;
 }
 
+SheetInfo cut_specimen(const SheetSpec& beam, double orientation_deg, double gap_tolerance,
+                       double radius_multiplier, ParticleStore& ps, BondStore& bonds) {
+  if (ps.size() != 0 || bonds.size() != 0) {
+    throw std::logic_error("cut_specimen: the stores must be empty");
+  }
+  const double d = beam.diameter, length = beam.length, width = beam.width;
+  if (!std::isfinite(orientation_deg)) {
+    throw std::invalid_argument("the orientation of a cut beam must be finite");
+  }
+  // the parent sheet covers the beam's rectangle in any orientation, with a margin of 2 D
+  const double side = std::hypot(length, width) + 4.0 * d;
+  SheetSpec parent = beam;
+  parent.length = parent.width = side;
+  parent.origin = {0.5 * (d - side), 0.5 * (d - side), beam.origin.z};
+  ParticleStore sheet;
+  const SheetInfo pinfo = make_sheet(parent, sheet);
+  BondStore pbonds;
+  bond_sheet(sheet, pinfo, pbonds, gap_tolerance, radius_multiplier);
+  // the parent's particle nearest its centre goes to the beam's centre (a lattice cut at 0
+  // degrees is then the generated beam for an odd number of rows)
+  std::uint32_t centre = pinfo.first;
+  for (std::uint32_t p = pinfo.first; p < pinfo.first + pinfo.per_layer; ++p) {
+    if (std::hypot(sheet.x[p].x, sheet.x[p].y) <
+        std::hypot(sheet.x[centre].x, sheet.x[centre].y)) {
+      centre = p;
+    }
+  }
+  const double cx = sheet.x[centre].x, cy = sheet.x[centre].y;
+  const double a = orientation_deg * std::numbers::pi / 180.0, ca = std::cos(a), sa = std::sin(a);
+  std::vector<std::uint32_t> index(sheet.size(), UINT32_MAX);
+  SheetInfo info;
+  info.packing = beam.packing;
+  info.layers = pinfo.layers;
+  info.layer_thickness = pinfo.layer_thickness;
+  const double eps = 1e-9 * d;
+  double disc_area = 0.0;
+  for (std::uint32_t p = pinfo.first; p < pinfo.first + pinfo.count; ++p) {
+    // beam coordinates: the sheet turned by -orientation about the centre particle
+    const double px = sheet.x[p].x - cx, py = sheet.x[p].y - cy;
+    const Vec3 at{ca * px + sa * py, -sa * px + ca * py, sheet.x[p].z};
+    if (std::fabs(at.x) > 0.5 * length + eps || std::fabs(at.y) > 0.5 * width + eps) continue;
+    const std::uint32_t k = ps.add(at, sheet.r[p], beam.density);
+    ps.set_mass(k, sheet.m[p], sheet.inertia(p));
+    ps.cell_area[k] = sheet.cell_area[p];
+    info.cell_area.push_back(sheet.cell_area[p]);
+    index[p] = k;
+    if (p < pinfo.first + pinfo.per_layer) {
+      disc_area += std::numbers::pi * sheet.r[p] * sheet.r[p];
+      ++info.per_layer;
+    }
+  }
+  for (std::size_t b = 0; b < pbonds.size(); ++b) {
+    const std::uint32_t i = index[pbonds.i[b]], j = index[pbonds.j[b]];
+    if (i != UINT32_MAX && j != UINT32_MAX) bonds.add(i, j, pbonds.radius[b]);
+  }
+  info.first = 0;
+  info.count = static_cast<std::uint32_t>(ps.size());
+  if (info.per_layer < 2) {
+    throw std::invalid_argument("the cut beam holds fewer than two particles per layer");
+  }
+  info.lo = {-0.5 * length + 0.5 * d, -0.5 * width + 0.5 * d, ps.x.front().z};
+  info.hi = {0.5 * length - 0.5 * d, 0.5 * width - 0.5 * d, ps.x.back().z};
+  info.area_fraction = disc_area / (length * width);
+  return info;
+}
+
 BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) {
   SheetSpec beam = spec.beam;
   const double d = beam.diameter;
@@ -126,18 +192,27 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   beam.length = (2 * half + 1) * d;
   beam.origin = {-half * d, 0.0, 0.5 * d};
   ParticleStore& ps = sim_.particles;
-  info_ = make_sheet(beam, ps);
-  const double y_mid = 0.5 * (info_.lo.y + info_.hi.y);
-  for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
-    ps.x[p].y -= y_mid;
-    ps.x0[p].y -= y_mid;
+  if (spec.cut) {
+    info_ = cut_specimen(beam, spec.orientation_deg, spec.gap_tolerance, spec.radius_multiplier,
+                         ps, sim_.bonds);
+  } else {
+    if (spec.orientation_deg != 0.0) {
+      throw std::invalid_argument("a generated beam lies along x: only a cut one has an orientation");
+    }
+    info_ = make_sheet(beam, ps);
+    const double y_mid = 0.5 * (info_.lo.y + info_.hi.y);
+    for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+      ps.x[p].y -= y_mid;
+      ps.x0[p].y -= y_mid;
+    }
+    bond_sheet(ps, info_, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
   }
-  bond_sheet(ps, info_, sim_.bonds, spec.gap_tolerance, spec.radius_multiplier);
   draw_bond_strengths(spec.strength_scatter, ps.id, sim_.bonds);
   square_ = beam.packing == Packing::square;
+  rows_known_ = !spec.cut && beam.packing != Packing::random;
   const double pitch = square_ ? d : d * std::sqrt(3.0) / 2.0;
-  // random packing: the width of the beam's rectangle
-  b_ = beam.packing == Packing::random ? info_.hi.y - info_.lo.y + d : info_.rows * pitch;
+  // random packing and cut beams: the width of the beam's rectangle
+  b_ = rows_known_ ? info_.rows * pitch : info_.hi.y - info_.lo.y + d;
   h_ = info_.layers * d;
   // the mid-span plane is a plane of symmetry: its particles do not move along the beam
   double span_mass = 0.0;
@@ -156,16 +231,30 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
     sim_.add_structure(
         Structure{name, Rod(along, r), at, Vec3{}, spec.support_contact, {}, {}, 0, {}});
   };
-  rod("support_left", {-0.5 * spec.span, 0.0, -rs}, rs);
-  rod("support_right", {0.5 * spec.span, 0.0, -rs}, rs);
-  rod("platen", {0.0, 0.0, h_ + rp}, rp);
+  // the rods just touch the beam's lowest and highest particle surfaces (0 and h_ without a size
+  // dispersion; with one, a larger sphere reaches beyond its layer's D and would start overlapped)
+  double bottom = 0.0, top = h_;
+  for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+    bottom = std::min(bottom, ps.x[p].z - ps.r[p]);
+    top = std::max(top, ps.x[p].z + ps.r[p]);
+  }
+  platen_start_ = top + rp;
+  if (spec.kinematic) {
+    for (std::uint32_t p : mid_) ps.held[p] |= dof::tz;
+    for (std::uint32_t p : supports_) ps.held[p] |= dof::tz;  // at rest
+    if (mid_.empty() || supports_.empty()) {
+      throw std::invalid_argument("the beam has no particle at mid-span or over a support");
+    }
+  } else {
+    rod("support_left", {-0.5 * spec.span, 0.0, bottom - rs}, rs);
+    rod("support_right", {0.5 * spec.span, 0.0, bottom - rs}, rs);
+    rod("platen", {0.0, 0.0, platen_start_}, rp);
+  }
 
   // speed: the estimated failure deflection after quasi_static_periods periods of the first mode
   // (the square lattice's theory stands in for a hexagonal or random one in this estimate; a
   // random beam counts as b / D rows)
-  const int rows = beam.packing == Packing::random
-                       ? std::max(1, static_cast<int>(std::lround(b_ / d)))
-                       : info_.rows;
+  const int rows = rows_known_ ? info_.rows : std::max(1, static_cast<int>(std::lround(b_ / d)));
   theory_ = lattice_beam_theory(info_.layers, rows, d, spec.span, spec.sim.bond,
                                 spec.sim.contact.kn, spec.radius_multiplier);
   period_ = 2.0 * std::numbers::pi * std::sqrt(0.5 * span_mass / theory_.slope);
@@ -203,10 +292,23 @@ void BendingTest::record() {
   const auto& st = sim_.structures;
   BendingSample s;
   s.time = sim_.time();
-  s.platen = -(st[kPlaten].position.z - (h_ + 0.5 * spec_.platen_diameter));
   s.deflection = mean_z_displacement(supports_) - mean_z_displacement(mid_);
-  s.force = st[kPlaten].force.z;
-  s.reactions = -(st[kLeft].force.z + st[kRight].force.z);
+  if (spec_.kinematic) {
+    // what holds the moved and the supported particles in place: the load P on the mid-span
+    // particles balances their bonds' and contacts' forces and weight, -P + f + m g = 0
+    const ParticleStore& ps = sim_.particles;
+    const double gz = spec_.sim.gravity.z;
+    double load = 0.0, held = 0.0;
+    for (std::uint32_t p : mid_) load += ps.f[p].z + ps.m[p] * gz;
+    for (std::uint32_t p : supports_) held -= ps.f[p].z + ps.m[p] * gz;
+    s.platen = -mean_z_displacement(mid_);
+    s.force = load;
+    s.reactions = held;
+  } else {
+    s.platen = -(st[kPlaten].position.z - platen_start_);
+    s.force = st[kPlaten].force.z;
+    s.reactions = -(st[kLeft].force.z + st[kRight].force.z);
+  }
   s.broken = sim_.breaks.size();
   samples_.push_back(s);
   if (s.force > samples_[peak_].force) peak_ = samples_.size() - 1;
@@ -225,11 +327,15 @@ void BendingTest::record() {
 
 void BendingTest::advance() {
   if (done_) return;
-  Structure& platen = sim_.structures[kPlaten];
   for (std::uint64_t k = 0; k < steps_per_sample_; ++k) {
     // the platen accelerates over half a period, then moves at the set speed
     const double t = sim_.time() + 0.5 * sim_.dt();
-    platen.velocity = {0.0, 0.0, -speed_ * std::min(1.0, t / (0.5 * period_))};
+    const double v = -speed_ * std::min(1.0, t / (0.5 * period_));
+    if (spec_.kinematic) {
+      for (std::uint32_t p : mid_) sim_.particles.v[p].z = v;
+    } else {
+      sim_.structures[kPlaten].velocity = {0.0, 0.0, v};
+    }
     sim_.step();
   }
   record();
@@ -291,7 +397,7 @@ BendingResult BendingTest::result() const {
   r.apparent_modulus = r.slope * spec_.span * spec_.span * spec_.span / (48.0 * inertia);
   r.failed = stop_reason_ == "failed";
   r.stop_reason = done_ ? stop_reason_ : "running";
-  r.theory_available = square_;
+  r.theory_available = square_ && rows_known_;
   r.theory = theory_;
   return r;
 }

@@ -53,6 +53,15 @@ std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double
                                              const ParallelBondLaw& bond, double contact_kn,
                                              double radius_multiplier);
 
+// A beam sawn from a sheet: a sheet of beam's packing (and seed) large enough for the beam's
+// rectangle (beam.length x beam.width, centred on the origin) in any orientation is made and
+// bonded, turned so that its x axis lies at -orientation_deg from the beam's, and the particles
+// whose centres lie in the rectangle are put into the empty stores ps and bonds with the bonds
+// between them (bonds cut by the saw are left out). Returns the beam's sheet description (no
+// lattice rows or columns; lo and hi the rectangle shrunk by D/2).
+SheetInfo cut_specimen(const SheetSpec& beam, double orientation_deg, double gap_tolerance,
+                       double radius_multiplier, ParticleStore& ps, BondStore& bonds);
+
 struct BendingSpec {
   SheetSpec beam;     // length along x (the span), width along y, thickness; centred by the test
   double span = 0.0;  // S, between the supports' axes [m]
@@ -70,6 +79,17 @@ struct BendingSpec {
   double gap_tolerance = 0.0;        // bonds between pairs closer than this [m]
   double radius_multiplier = 1.0;    // lambda [-]
   StrengthScatter strength_scatter;  // per-bond strength factors (default: all 1)
+  // cut: the beam is sawn from a larger sheet of the same packing, its axis at orientation_deg
+  // from the sheet's x axis: it holds the particles (with their bonds) whose centres lie in the
+  // beam's rectangle, length x width. Otherwise the generator makes the beam itself, along x.
+  bool cut = false;
+  double orientation_deg = 0.0;  // [deg], cut only
+  // kinematic: no rods; the particles whose centres lie within D/2 of mid-span move down at the
+  // platen's speed and those over the supports are held vertically (free to rotate and to slide
+  // along the beam), the load being what their bonds and contacts resist. With a size
+  // dispersion the rods would touch only the largest spheres (a point load on one grain); this
+  // loads the whole section as a platen on a milled face does.
+  bool kinematic = false;
   double time_step = 0.0;            // [s]; 0: automatic
   double time_step_safety = 0.5;
   bool allow_unstable_time_step = false;  // a set time step above the stability limit
@@ -127,6 +147,7 @@ class BendingTest {
   Simulation sim_;
   SheetInfo info_;
   double h_ = 0.0, b_ = 0.0;  // modelled thickness and width
+  double platen_start_ = 0.0;  // the platen's axis at the start [m]
   double speed_ = 0.0, period_ = 0.0, t_fail_ = 0.0, interval_ = 0.0, max_deflection_ = 0.0;
   std::uint64_t steps_per_sample_ = 1;
   std::vector<std::uint32_t> mid_, supports_;  // particles of the mid-span and support sections
@@ -136,6 +157,7 @@ class BendingTest {
   std::string stop_reason_;
   LatticeBeamTheory theory_;
   bool square_ = true;
+  bool rows_known_ = true;  // a lattice beam made along its rows: the rows of info_ are the beam's
 };
 
 }  // namespace icedem

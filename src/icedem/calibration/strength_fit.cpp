@@ -1,5 +1,7 @@
 #include "icedem/calibration/strength_fit.hpp"
 
+#include "icedem/calibration/builtin_fit.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,7 +15,7 @@
 
 namespace icedem {
 
-extern const char* const builtin_fit_json;  // generated from data/calibration/fit.json
+
 
 double StrengthFit::at(double ratio) const { return a * std::exp(-ratio / b) + c; }
 
@@ -53,9 +55,25 @@ Linear solve(const std::vector<double>& x, const std::vector<double>& y, double 
 
 StrengthFit fit_strength(const std::vector<double>& ratio, const std::vector<double>& sigma,
                          double reference_bond_strength, double b_lo, double b_hi) {
-  if (ratio.size() != sigma.size() || ratio.size() < 3 ||
-      std::set<double>(ratio.begin(), ratio.end()).size() < 3) {
-    throw std::invalid_argument("the fit needs at least three different diameter ratios");
+  const std::size_t distinct = std::set<double>(ratio.begin(), ratio.end()).size();
+  if (ratio.size() != sigma.size() || ratio.empty() || distinct == 2) {
+    throw std::invalid_argument(
+        "the fit needs one diameter ratio (its mean) or at least three different ones");
+  }
+  if (distinct == 1) {  // one D/h: the fit is the tests' mean there, a = 0
+    StrengthFit f;
+    f.b = 1.0;
+    for (double v : sigma) f.c += v / static_cast<double>(sigma.size());
+    double sse = 0.0;
+    for (double v : sigma) {
+      sse += (v - f.c) * (v - f.c);
+      f.max_residual = std::max(f.max_residual, std::fabs(v - f.c));
+    }
+    f.rms_residual = std::sqrt(sse / static_cast<double>(sigma.size()));
+    f.reference_bond_strength = reference_bond_strength;
+    f.points = static_cast<int>(ratio.size());
+    f.min_ratio = f.max_ratio = ratio.front();
+    return f;
   }
   // scan on a log grid, then refine around the best point by golden sections
   const int grid = 400;
@@ -106,6 +124,12 @@ std::string strength_fit_json(const StrengthFit& f) {
   j["points"] = f.points;
   j["rms_residual_Pa"] = f.rms_residual;
   j["max_residual_Pa"] = f.max_residual;
+  j["spread_Pa"] = f.spread;
+  j["seeds"] = f.seeds;
+  j["packing"] = f.packing;
+  j["size_dispersion"] = f.size_dispersion;
+  j["strength_distribution"] = f.strength_distribution;
+  j["strength_shape"] = f.strength_shape;
   j["settings"] = f.settings;
   return j.dump(2) + "\n";
 }
@@ -152,6 +176,27 @@ StrengthFit parse_strength_fit(const std::string& text, const std::string& sourc
     }
   }
   if (j.contains("settings") && j["settings"].is_string()) f.settings = j["settings"];
+  // written since the sweep took several seeds: older fits have one test per case
+  if (j.contains("spread_Pa")) f.spread = num("spread_Pa");
+  if (j.contains("seeds")) f.seeds = static_cast<int>(num("seeds"));
+  // older fits name their packing only at the start of the settings, and had no scatter
+  const auto string_field = [&](const char* key, std::string fallback) {
+    if (!j.contains(key)) return fallback;
+    if (!j[key].is_string()) {
+      throw std::runtime_error(fmt::format("{}: '{}' is not a string", source, key));
+    }
+    return j[key].get<std::string>();
+  };
+  f.packing = string_field("packing", f.settings.substr(0, f.settings.find(" packing")));
+  f.strength_distribution = string_field("strength_distribution", "constant");
+  if (j.contains("strength_shape")) f.strength_shape = num("strength_shape");
+  if (j.contains("size_dispersion")) f.size_dispersion = num("size_dispersion");
+  if (f.strength_distribution != "constant" && f.strength_distribution != "weibull" &&
+      f.strength_distribution != "normal") {
+    throw std::runtime_error(fmt::format(
+        "{}: strength_distribution '{}' is not constant, weibull or normal", source,
+        f.strength_distribution));
+  }
   f.source = source;
   return f;
 }
@@ -164,9 +209,51 @@ StrengthFit read_strength_fit(const std::string& file) {
   return parse_strength_fit(text.str(), file);
 }
 
-const StrengthFit& builtin_strength_fit() {
-  static const StrengthFit fit = parse_strength_fit(builtin_fit_json, "the built-in fit");
-  return fit;
+double pooled_spread(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  double ss = 0.0;
+  std::size_t dof = 0;
+  for (std::size_t k = 0; k < order.size();) {
+    std::size_t e = k + 1;
+    while (e < order.size() &&
+           std::fabs(x[order[e]] - x[order[k]]) <= 1e-9 * std::fabs(x[order[k]])) {
+      ++e;
+    }
+    double mean = 0.0;
+    for (std::size_t m = k; m < e; ++m) mean += y[order[m]];
+    mean /= static_cast<double>(e - k);
+    for (std::size_t m = k; m < e; ++m) ss += (y[order[m]] - mean) * (y[order[m]] - mean);
+    dof += e - k - 1;
+    k = e;
+  }
+  return dof > 0 ? std::sqrt(ss / static_cast<double>(dof)) : 0.0;
+}
+
+const std::vector<StrengthFit>& builtin_strength_fits() {
+  static const std::vector<StrengthFit> fits = [] {
+    std::vector<StrengthFit> v;
+    for (const BuiltinFitText& t : builtin_fit_texts()) {
+      v.push_back(parse_strength_fit(t.json, std::string("the built-in fit ") + t.file));
+    }
+    return v;
+  }();
+  return fits;
+}
+
+const StrengthFit& builtin_strength_fit() { return builtin_strength_fits().front(); }
+
+const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
+                                    std::string_view distribution, double shape) {
+  for (const StrengthFit& f : builtin_strength_fits()) {
+    if (f.packing == packing && f.size_dispersion == size_dispersion &&
+        f.strength_distribution == distribution &&
+        std::fabs(f.strength_shape - shape) <= 1e-9 * std::fabs(shape)) {
+      return &f;
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace icedem

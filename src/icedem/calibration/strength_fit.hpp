@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace icedem {
@@ -16,7 +17,17 @@ struct StrengthFit {
   double min_ratio = 0.0, max_ratio = 0.0;        // D_bar range of the tests [-]
   double rms_residual = 0.0, max_residual = 0.0;  // [Pa]
   int points = 0;
+  // pooled standard deviation of the tests that share a D/h (over sizes and seeds) [Pa]: the
+  // scatter of a random packing's strength that no fit can remove (0: one test per ratio)
+  double spread = 0.0;
+  int seeds = 1;  // seeds per (size, ratio) case
   std::string settings;  // what the tests held fixed (packing, stiffnesses), in words
+  // the sheet the fit is for: a scenario may use it only with the same packing and the same
+  // bond-strength scatter (which lowers a sheet's strength below that of identical bonds)
+  std::string packing;                          // "square", "hexagonal", "random"
+  double size_dispersion = 0.0;                 // ice.size_dispersion of the tests
+  std::string strength_distribution = "constant";  // "constant", "weibull", "normal"
+  double strength_shape = 0.0;                  // Weibull modulus or normal CV; 0: constant
   std::string source;    // where the fit was read from
 
   [[nodiscard]] double at(double ratio) const;  // sigma_f [Pa]
@@ -25,8 +36,9 @@ struct StrengthFit {
 };
 
 // Least squares over (ratio, sigma_f) points: for each b the best a and c are linear, so b is
-// found by a bracketing search of the residual over b in [b_lo, b_hi] (log scale). Throws
-// std::invalid_argument for fewer than three points or fewer than three distinct ratios.
+// found by a bracketing search of the residual over b in [b_lo, b_hi] (log scale). With a single
+// ratio (several tests at one D/h) the fit is their mean, a = 0: valid at that ratio only.
+// Throws std::invalid_argument for no points or two distinct ratios.
 StrengthFit fit_strength(const std::vector<double>& ratio, const std::vector<double>& sigma,
                          double reference_bond_strength, double b_lo = 0.01, double b_hi = 10.0);
 
@@ -36,7 +48,19 @@ StrengthFit read_strength_fit(const std::string& file);
 StrengthFit parse_strength_fit(const std::string& json_text, const std::string& source);
 std::string strength_fit_json(const StrengthFit& fit);
 
-// The tool's own fit: the default sweep's fit.json, built into the program.
+// Pooled standard deviation of y within groups of equal x (x equal to 1e-9 relative) [Pa]; 0
+// when no group has two points.
+double pooled_spread(const std::vector<double>& x, const std::vector<double>& y);
+
+// The tool's own fits, built into the program: the sweeps of data/calibration/ (fit.json, the
+// default sweep: square packing; fit-hexagonal.json; fit-random.json and fit-random-weibull5.json,
+// see docs/models.md for how each was made), in that order.
+const std::vector<StrengthFit>& builtin_strength_fits();
+// The default sweep's (square packing, identical bonds).
 const StrengthFit& builtin_strength_fit();
+// The built-in fit made for this packing, size dispersion and bond-strength scatter ("constant"
+// with shape 0, "weibull" with its modulus, "normal" with its CV), or nullptr.
+const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
+                                    std::string_view distribution, double shape);
 
 }  // namespace icedem

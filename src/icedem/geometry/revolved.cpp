@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -22,6 +23,12 @@ Revolved::Revolved(std::vector<ProfilePoint> profile) : profile_(std::move(profi
     throw std::invalid_argument("a revolved profile starts and ends on the axis");
   }
   bounds_ = {{-rmax, -rmax, zlo}, {rmax, rmax, zhi}};
+  const std::size_t m = profile_.size();
+  for (std::size_t k = 0; k < m; ++k) {  // every turn counter-clockwise (or straight)
+    const ProfilePoint a = profile_[k], b = profile_[(k + 1) % m], c = profile_[(k + 2) % m];
+    const double turn = (b.r - a.r) * (c.z - b.z) - (b.z - a.z) * (c.r - b.r);
+    if (turn < 0.0) convex_ = false;
+  }
 }
 
 Revolved Revolved::cylinder(double diameter, double z_bottom, double z_top) {
@@ -33,9 +40,12 @@ Revolved Revolved::cylinder(double diameter, double z_bottom, double z_top) {
 }
 
 Revolved Revolved::cone(double waterline_diameter, double angle_deg, double top_diameter,
-                        double height, double z_waterline) {
+                        double height, double z_waterline, double shaft_height) {
   if (!(waterline_diameter > 0.0) || !(top_diameter > 0.0) || !(height > 0.0)) {
     throw std::invalid_argument("cone diameters and height must be positive");
+  }
+  if (!(shaft_height >= 0.0) || !std::isfinite(shaft_height)) {
+    throw std::invalid_argument("a cone's shaft height must be finite and >= 0");
   }
   if (!(angle_deg > 0.0 && angle_deg < 90.0)) {
     throw std::invalid_argument("cone angle must lie strictly between 0 and 90 degrees");
@@ -51,10 +61,15 @@ Revolved Revolved::cone(double waterline_diameter, double angle_deg, double top_
     throw std::invalid_argument("cone does not reach down to the waterline: increase its height");
   }
   const double rb = rt + height / tan_a;
+  if (shaft_height > 0.0) {
+    const double z_shaft = z_top + shaft_height;
+    return Revolved({{0.0, z_bottom}, {rb, z_bottom}, {rt, z_top}, {rt, z_shaft}, {0.0, z_shaft}});
+  }
   return Revolved({{0.0, z_bottom}, {rb, z_bottom}, {rt, z_top}, {0.0, z_top}});
 }
 
 int Revolved::contacts(const Vec3& c, double r, WallHit* out) const {
+  if (!convex_) return contacts_concave(c, r, out);
   const double rho = std::sqrt(c.x * c.x + c.y * c.y);
   const double pr = rho, pz = c.z;
   // closest point on the profile (axis segment excluded) and inside test, in the (r, z) plane
@@ -96,6 +111,74 @@ int Revolved::contacts(const Vec3& c, double r, WallHit* out) const {
   out[0].overlap = inside ? r + dist : r - dist;
   out[0].feature = 0;
   return 1;
+}
+
+int Revolved::contacts_concave(const Vec3& c, double r, WallHit* out) const {
+  const double rho = std::sqrt(c.x * c.x + c.y * c.y);
+  const double pr = rho, pz = c.z;
+  const std::size_t m = profile_.size();
+  // inside: the crossing number of a ray towards +r (the closing edge along the axis included)
+  bool inside = false;
+  for (std::size_t k = 0; k < m; ++k) {
+    const ProfilePoint a = profile_[k], b = profile_[(k + 1) % m];
+    if ((a.z > pz) != (b.z > pz) && pr < a.r + (pz - a.z) / (b.z - a.z) * (b.r - a.r)) {
+      inside = !inside;
+    }
+  }
+  struct Near {
+    double d2, qr, qz;
+    std::size_t edge;
+  };
+  Near found[max_hits + 1];
+  int nf = 0;
+  Near best{std::numeric_limits<double>::infinity(), 0.0, 0.0, 0};
+  for (std::size_t k = 0; k + 1 < m; ++k) {  // the closing edge along the axis is no surface
+    const ProfilePoint a = profile_[k], b = profile_[k + 1];
+    const double dr = b.r - a.r, dz = b.z - a.z;
+    const double len2 = dr * dr + dz * dz;
+    if (len2 == 0.0) continue;
+    const double s = std::clamp(((pr - a.r) * dr + (pz - a.z) * dz) / len2, 0.0, 1.0);
+    const Near n{(pr - a.r - s * dr) * (pr - a.r - s * dr) + (pz - a.z - s * dz) * (pz - a.z - s * dz),
+                 a.r + s * dr, a.z + s * dz, k};
+    if (n.d2 < best.d2) best = n;
+    if (inside || n.d2 >= r * r) continue;
+    // the same closest point as an edge found before (their shared vertex): one contact
+    bool same = false;
+    for (int f = 0; f < nf; ++f) {
+      const double e = 1e-12 * (1.0 + std::fabs(n.qr) + std::fabs(n.qz));
+      if (std::fabs(found[f].qr - n.qr) <= e && std::fabs(found[f].qz - n.qz) <= e) {
+        if (n.d2 < found[f].d2) found[f] = n;
+        same = true;
+      }
+    }
+    if (!same) found[nf++] = n;
+    if (nf > max_hits) {  // keep the nearest
+      std::sort(found, found + nf, [](const Near& x, const Near& y) { return x.d2 < y.d2; });
+      nf = max_hits;
+    }
+  }
+  if (inside) {  // pushed out through the nearest surface
+    found[0] = best;
+    nf = 1;
+  }
+  const double er_x = rho > 0.0 ? c.x / rho : 1.0, er_y = rho > 0.0 ? c.y / rho : 0.0;
+  for (int f = 0; f < nf; ++f) {
+    const Near& n = found[f];
+    const double dist = std::sqrt(n.d2);
+    const ProfilePoint a = profile_[n.edge], b = profile_[n.edge + 1];
+    const double len = std::hypot(b.r - a.r, b.z - a.z);
+    double nr = (b.z - a.z) / len, nz = -(b.r - a.r) / len;  // outward normal of a CCW edge
+    if (dist > 1e-12 * (1.0 + r)) {
+      const double sgn = inside ? -1.0 : 1.0;
+      nr = sgn * (pr - n.qr) / dist;
+      nz = sgn * (pz - n.qz) / dist;
+    }
+    out[f].point = {n.qr * er_x, n.qr * er_y, n.qz};
+    out[f].normal = {nr * er_x, nr * er_y, nz};
+    out[f].overlap = inside ? r + dist : r - dist;
+    out[f].feature = static_cast<std::int32_t>(n.edge);
+  }
+  return nf;
 }
 
 }  // namespace icedem

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <cstdint>
 #include <vector>
 
 #include "icedem/calibration/bending.hpp"
@@ -23,10 +24,21 @@ struct SweepOptions {
   std::vector<double> ratios{1.0,     1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 5,
                              1.0 / 6, 1.0 / 7, 1.0 / 8, 1.0 / 9, 1.0 / 10};
   int jobs = 0;  // tests at once; 0: the number of cores
+  // run.seed of each test: several seeds repeat every (size, ratio) case with another random
+  // packing or strength draw (for lattices without strength scatter the repeats are identical)
+  std::vector<std::uint64_t> seeds{1};
+  // specimen width b = max(L, min_width x D); 0: automatic, 1 for the lattices (a square
+  // section) and 10 for random packing (a random specimen one or two particles wide is a chain
+  // of particles, not a sample of the packing)
+  double min_width = 0.0;
 };
+
+// The automatic min_width for a packing.
+double default_min_width(Packing packing);
 
 struct SweepCase {
   double size = 0.0, ratio = 0.0;
+  std::uint64_t seed = 1;
   std::string name;  // its folder under cases/
   Scenario scenario;
   BendingResult result;

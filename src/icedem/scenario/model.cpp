@@ -39,7 +39,7 @@ Shape make_shape(const Scenario& s, const StructureScenario& st) {
     switch (st.kind) {
       case StructureKind::cone:
         return Revolved::cone(st.waterline_diameter, st.cone_angle_deg, st.top_diameter, st.height,
-                              0.0);
+                              0.0, st.shaft_height);
       case StructureKind::cylinder:
         return Revolved::cylinder(st.diameter, st.bottom_elevation - st.position.z,
                                   st.top_elevation - st.position.z);
@@ -125,6 +125,9 @@ BendingSpec bending_spec(const Scenario& s, int threads) {
   b.platen_diameter = s.bending.platen_diameter;
   b.platen_speed = s.bending.platen_speed;
   b.quasi_static_periods = s.bending.quasi_static_periods;
+  b.cut = s.bending.cut;
+  b.orientation_deg = s.bending.orientation_deg;
+  b.kinematic = s.bending.kinematic;
   b.stop_fraction = s.bending.stop_fraction;
   b.max_deflection = s.bending.max_deflection;
   b.max_time = s.run.duration;

@@ -108,11 +108,45 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
                     "from it) or the bond strength, not both");
     }
   }
+  // the scatter of the sheet's bond strengths (read before bond.strength): a fit holds only for
+  // the scatter its bending tests had, as weaker bonds among them make a sheet fail earlier
+  const std::string packing = name_of(s.ice.packing, packing_names);
+  const std::string dist = name_of(s.bond.strength_distribution, strength_distribution_names);
+  const double shape = s.bond.strength_distribution == StrengthDistribution::weibull
+                           ? s.bond.weibull_modulus.value_or(0.0)
+                       : s.bond.strength_distribution == StrengthDistribution::normal
+                           ? s.bond.strength_cv.value_or(0.0)
+                           : 0.0;
+  const auto scatter_words = [](const std::string& n, double v) {
+    return n == "constant" ? std::string("identical bond strengths")
+                           : fmt::format("{} bond strengths of {} {:.4g}", n,
+                                         n == "weibull" ? "modulus" : "CV", v);
+  };
   StrengthFit fit;
-  try {
-    fit = s.ice.calibration.empty() ? builtin_strength_fit() : read_strength_fit(s.ice.calibration);
-  } catch (const std::runtime_error& e) {
-    throw r.error("ice.calibration", e.what());
+  if (s.ice.calibration.empty()) {
+    const StrengthFit* builtin =
+        find_builtin_fit(packing, s.ice.size_dispersion, dist, shape);
+    if (builtin == nullptr) {
+      std::string have;
+      for (const StrengthFit& f : builtin_strength_fits()) {
+        have += fmt::format("{}{} packing, size dispersion {:g}, {}", have.empty() ? "" : "; ",
+                            f.packing, f.size_dispersion,
+                            scatter_words(f.strength_distribution, f.strength_shape));
+      }
+      throw r.error("ice.flexural_strength",
+                    fmt::format("no calibration fit is built in for {} packing, size dispersion "
+                                "{:g}, {} (built in: {}): run `icedem calibrate sweep` with "
+                                "these settings (--set) and give its fit.json as "
+                                "ice.calibration",
+                                packing, s.ice.size_dispersion, scatter_words(dist, shape), have));
+    }
+    fit = *builtin;
+  } else {
+    try {
+      fit = read_strength_fit(s.ice.calibration);
+    } catch (const std::runtime_error& e) {
+      throw r.error("ice.calibration", e.what());
+    }
   }
   BondDerivation d;
   d.flexural_strength = *s.ice.flexural_strength;
@@ -125,13 +159,30 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
                               d.diameter_ratio, fit.min_ratio, fit.max_ratio, fit.source));
   }
   // a fit is made for one lattice: its packing must be the sheet's
-  const std::string packing = name_of(s.ice.packing, packing_names);
-  if (!fit.settings.empty() && fit.settings.rfind(packing + " packing", 0) != 0) {
+  if (!fit.packing.empty() && fit.packing != packing) {
     throw r.error("ice.flexural_strength",
                   fmt::format("the calibration fit ({}) was made for other settings ({}); this "
                               "sheet has {} packing: run `icedem calibrate sweep --set "
                               "ice.packing={}` and give its fit.json as ice.calibration",
                               fit.source, fit.settings, packing, packing));
+  }
+  if (fit.strength_distribution != dist ||
+      std::fabs(fit.strength_shape - shape) > 1e-9 * std::fabs(shape)) {
+    throw r.error("ice.calibration",
+                  fmt::format("the calibration fit ({}) was made with {}, this sheet has {}: its "
+                              "bond strength would not give ice.flexural_strength; run `icedem "
+                              "calibrate sweep` with this scatter (--set) and give its fit.json "
+                              "as ice.calibration",
+                              fit.source, scatter_words(fit.strength_distribution,
+                                                        fit.strength_shape),
+                              scatter_words(dist, shape)));
+  }
+  if (fit.size_dispersion != s.ice.size_dispersion) {
+    throw r.error("ice.calibration",
+                  fmt::format("the calibration fit ({}) was made with ice.size_dispersion = {:g}, "
+                              "this sheet has {:g}: run `icedem calibrate sweep` with it (--set) "
+                              "and give its fit.json as ice.calibration",
+                              fit.source, fit.size_dispersion, s.ice.size_dispersion));
   }
   d.fitted_strength = fit.at(d.diameter_ratio);
   d.reference_bond_strength = fit.reference_bond_strength;
@@ -269,6 +320,15 @@ void check_reference(Reader& r, Target& t) {
   }
 }
 
+// Only a cut beam has an orientation: the generator makes its beam along x.
+void check_orientation(Reader& r, Target& t) {
+  if (t.s->bending.orientation_deg != 0.0 && !t.s->bending.cut) {
+    throw r.error("bending.orientation_deg",
+                  "a generated beam lies along the sheet's x axis: set bending.cut = true to saw "
+                  "one at an angle");
+  }
+}
+
 // The plate added mass acts on the solid model's prisms only.
 void check_plate_added_mass(Reader& r, Target& t) {
   const Scenario& s = *t.s;
@@ -284,6 +344,7 @@ const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
     {"ice.calibration", check_calibration},
     {"bending.span", check_span},
+    {"bending.orientation_deg", check_orientation},
     {"bond.strength", check_bond_strength},
     {"bond.weibull_modulus", check_weibull_modulus},
     {"bond.strength_cv", check_strength_cv},

@@ -51,6 +51,9 @@ struct BendingScenario {
   double quasi_static_periods{};  // first-mode periods to the estimated failure [-]
   double stop_fraction{};         // stop once the force falls below this x its peak [-]
   double max_deflection{};        // [m]; 0: the modelled thickness
+  bool cut{};                     // sawn from a larger sheet
+  double orientation_deg{};       // of a cut beam's axis from the sheet's x axis [deg]
+  bool kinematic{};               // loaded and supported through its particles
 };
 
 // How the bond strength was derived from ice.flexural_strength (Eq. 6 of the paper).
@@ -106,6 +109,7 @@ struct StructureScenario {
   Vec3 direction;     // unit vector of the motion
   // cone
   double waterline_diameter{}, cone_angle_deg{}, top_diameter{}, height{};
+  double shaft_height{};  // [m] above the cone's top; 0: none
   // cylinder (diameter, bottom and top elevation)
   double diameter{}, bottom_elevation{}, top_elevation{};
   // plane (normal; `position` is a point on it)

@@ -99,9 +99,11 @@ std::vector<Key> sheet_keys() {
        .def = constant(std::string()),
        .doc = "a `fit.json` written by `icedem calibrate sweep` (relative to the scenario file) "
               "for `ice.flexural_strength` (an error without it); `\"\"`: the fit built into "
-              "icedem (`data/calibration/fit.json`, the default sweep: square packing). The fit "
-              "must have been made for the sheet's packing; tensile and shear strength are both "
-              "set to the derived value",
+              "icedem for the sheet (`data/calibration/`: square packing, the default sweep; "
+              "hexagonal; random with size dispersion 0.2, identical or Weibull (m = 5) bond "
+              "strengths). The fit must have been made for the sheet's packing, size dispersion "
+              "and bond-strength scatter; tensile and shear strength are both set to the derived "
+              "value",
        .to = in(&Scenario::ice, &IceScenario::calibration),
        .read_by = sheet_runs,
        .write = Key::never},  // written instead: the bond strengths derived with it
@@ -158,6 +160,32 @@ std::vector<Key> sheet_keys() {
        .doc = "the test stops when the platen has moved this far",
        .to = in(&Scenario::bending, &BendingScenario::max_deflection),
        .read_by = bending_tests},
+      {.name = "bending.cut",
+       .def = constant(false),
+       .doc = "saw the beam from a larger sheet of the same packing and seed (the particles whose "
+              "centres lie in its rectangle, with their bonds), as a specimen is cut from an ice "
+              "sheet; `false`: the generator makes the beam along its own rows",
+       .to = in(&Scenario::bending, &BendingScenario::cut),
+       .read_by = bending_tests,
+       .write = Key::unless_default},
+      {.name = "bending.orientation_deg",
+       .dim = Dim::angle,
+       .def = constant(0.0),
+       .range = closed(-180.0, 180.0),
+       .doc = "angle of a cut beam's axis from the sheet's x axis (the lattice rows of square and "
+              "hexagonal packing run along x); measures the sheet's anisotropy",
+       .to = in(&Scenario::bending, &BendingScenario::orientation_deg),
+       .read_by = bending_tests,
+       .write = Key::unless_default},
+      {.name = "bending.kinematic",
+       .def = constant(false),
+       .doc = "load the beam through its particles, not rods: those within D/2 of mid-span move "
+              "down at the platen speed, those over the supports are held vertically (the load "
+              "is what they resist). With `ice.size_dispersion` the rods touch only the largest "
+              "spheres of a layer; this loads the whole section, as a platen on a milled face",
+       .to = in(&Scenario::bending, &BendingScenario::kinematic),
+       .read_by = bending_tests,
+       .write = Key::unless_default},
       // [contact]
       {.name = "contact.normal_stiffness",
        .dim = Dim::stiffness,
@@ -219,6 +247,28 @@ std::vector<Key> sheet_keys() {
        .doc = "coefficient of restitution",
        .to = in(&Scenario::wall_contact, &ContactScenario::restitution)},
       // [bond]
+      {.name = "bond.strength_distribution",
+       .def = constant(std::string("constant")),
+       .doc = "scatter of the bond strengths: `\"constant\"` (every bond at the strengths "
+              "below), `\"weibull\"` or `\"normal\"`: each bond's tensile and shear strength are "
+              "both scaled by one factor of mean 1 drawn for it from `run.seed` (so the mean "
+              "strength stays the one given; see docs/models.md)",
+       .to = in(&Scenario::bond, &BondScenario::strength_distribution),
+       .write = Key::unless_default},
+      {.name = "bond.weibull_modulus",
+       .def = none("required for `\"weibull\"`, not given otherwise"),
+       .range = positive,
+       .doc =
+           "Weibull modulus m: F(f) = 1 - exp(-(f / s)^m), scale s = 1 / Gamma(1 + 1/m) (mean 1); "
+           "the coefficient of variation is about 1.2 / m",
+       .to = in(&Scenario::bond, &BondScenario::weibull_modulus)},
+      {.name = "bond.strength_cv",
+       .def = none("required for `\"normal\"`, not given otherwise"),
+       .range = open_closed(0.0, max_strength_cv),
+       .doc = "coefficient of variation of the normal factor N(1, cv^2), truncated at zero (as "
+              "if non-positive draws were redrawn) and divided by its mean (at most 1.028 at cv = "
+              "0.5, 1.0005 at cv = 0.3)",
+       .to = in(&Scenario::bond, &BondScenario::strength_cv)},
       {.name = "bond.strength",
        .dim = Dim::pressure,
        .def = none("required (unless both strengths below, or `ice.flexural_strength`, are given)"),
@@ -246,28 +296,6 @@ std::vector<Key> sheet_keys() {
        .range = positive,
        .doc = "peak shear stress at which a bond breaks",
        .to = in(&Scenario::bond, &BondScenario::shear_strength)},
-      {.name = "bond.strength_distribution",
-       .def = constant(std::string("constant")),
-       .doc = "scatter of the bond strengths: `\"constant\"` (every bond as above), "
-              "`\"weibull\"` or `\"normal\"`: each bond's tensile and shear strength are both "
-              "scaled by one factor of mean 1 drawn for it from `run.seed` (so the mean strength "
-              "stays the one above; see docs/models.md)",
-       .to = in(&Scenario::bond, &BondScenario::strength_distribution),
-       .write = Key::unless_default},
-      {.name = "bond.weibull_modulus",
-       .def = none("required for `\"weibull\"`, not given otherwise"),
-       .range = positive,
-       .doc =
-           "Weibull modulus m: F(f) = 1 - exp(-(f / s)^m), scale s = 1 / Gamma(1 + 1/m) (mean 1); "
-           "the coefficient of variation is about 1.2 / m",
-       .to = in(&Scenario::bond, &BondScenario::weibull_modulus)},
-      {.name = "bond.strength_cv",
-       .def = none("required for `\"normal\"`, not given otherwise"),
-       .range = open_closed(0.0, max_strength_cv),
-       .doc = "coefficient of variation of the normal factor N(1, cv^2), truncated at zero (as "
-              "if non-positive draws were redrawn) and divided by its mean (at most 1.028 at cv = "
-              "0.5, 1.0005 at cv = 0.3)",
-       .to = in(&Scenario::bond, &BondScenario::strength_cv)},
       {.name = "bond.normal_stiffness",
        .dim = Dim::stiffness,
        .def = rule(

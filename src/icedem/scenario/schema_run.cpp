@@ -109,6 +109,17 @@ std::vector<Key> structure_and_run_keys() {
        .to = of_structure(&StructureScenario::height),
        .read_by = sheet_runs,
        .structure_kinds = cone},
+      {.name = "structure.shaft_height",
+       .dim = Dim::length,
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "a vertical shaft of the top diameter standing on the cone, this tall above its "
+              "top (the neck of a cone structure: ice that rides up piles against it instead of "
+              "sliding over the top); 0: a flat top; the load is the total on cone and shaft",
+       .to = of_structure(&StructureScenario::shaft_height),
+       .read_by = sheet_runs,
+       .structure_kinds = cone,
+       .write = Key::unless_default},
       {.name = "structure.diameter",
        .dim = Dim::length,
        .def = required(),

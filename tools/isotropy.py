@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Isotropy of a sheet in bending: three-point bending tests of beams cut from a one-layer sheet
+along x (0 degrees), at 45 degrees and along y (90 degrees), several seeds each, loaded through
+their particles (bending.kinematic). Prints, per packing and orientation, the mean and the 95 %
+Student-t interval of the bending rigidity per unit width EI/b = slope S^3 / (48 b) and of the
+flexural strength, and the ratios of the orientations' means; writes isotropy.json.
+
+usage: tools/isotropy.py ICEDEM OUT_DIR [--seeds N] [--jobs J] [--packings random,square]
+Exit 1 when a random packing's orientations differ by more than 10 % in either mean (the
+criterion of docs/models.md), 0 otherwise."""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+# the beam: one layer D = h = 32.03 mm (the HSVA sheet), span 20 D, width 12 D
+D = 0.03203
+SCENARIO = f"""kind = "three_point_bending"
+[ice]
+width = {12 * D}
+thickness = {D}
+particle_diameter = {D}
+[bending]
+span = {20 * D}
+support_diameter = {D}
+platen_diameter = {D}
+cut = true
+kinematic = true
+[bond]
+strength = "0.6 MPa"
+[wall_contact]
+friction = 0.0
+"""
+PACKINGS = {"random": ["--set", "ice.packing=random", "--set", "ice.size_dispersion=0.2"],
+            "square": ["--set", "ice.packing=square"],
+            "hexagonal": ["--set", "ice.packing=hexagonal"]}
+ANGLES = [0.0, 45.0, 90.0]
+# t_0.975 for 1..30 degrees of freedom
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def stats(values):
+    n = len(values)
+    mean = sum(values) / n
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+    half = T975[min(n - 1, 30) - 1] * sd / math.sqrt(n) if n > 1 else float("nan")
+    return {"n": n, "mean": mean, "sd": sd, "ci95_half_width": half}
+
+
+def run_one(icedem, out, packing, angle, seed):
+    folder = out / f"{packing}_a{angle:g}_s{seed}"
+    cmd = [icedem, "run", str(out / "beam.toml"), "--out", str(folder), "--force", "--quiet",
+           "--set", f"bending.orientation_deg={angle}", "--set", f"run.seed={seed}",
+           "--set", "run.threads=1"] + PACKINGS[packing]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    r = json.loads((folder / "bending.json").read_text())
+    return packing, angle, seed, r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("icedem")
+    ap.add_argument("out")
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--packings", default="random,square")
+    a = ap.parse_args()
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "beam.toml").write_text(SCENARIO)
+    packings = a.packings.split(",")
+    jobs = [(p, ang, s) for p in packings for ang in ANGLES for s in range(1, a.seeds + 1)]
+    results = {}
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        for p, ang, s, r in pool.map(lambda j: run_one(a.icedem, out, *j), jobs):
+            results.setdefault(p, {}).setdefault(ang, []).append(r)
+    span, width = 20 * D, 12 * D
+    summary, failed = {}, False
+    print(f"beams cut from one-layer sheets, D = h = {D} m, span 20 D, width 12 D, "
+          f"{a.seeds} seeds; mean +- 95 % interval")
+    for p in packings:
+        summary[p] = {}
+        for ang in ANGLES:
+            rs = results[p][ang]
+            rig = [r["elastic_slope_N_per_m"] * span ** 3 / (48 * width) for r in rs]
+            sig = [r["flexural_strength_Pa"] for r in rs]
+            summary[p][ang] = {"rigidity_N_m": stats(rig), "flexural_strength_Pa": stats(sig)}
+            s1, s2 = summary[p][ang]["rigidity_N_m"], summary[p][ang]["flexural_strength_Pa"]
+            print(f"{p:9s} {ang:4.0f} deg: EI/b = {s1['mean']:7.2f} +- {s1['ci95_half_width']:6.2f}"
+                  f" N m, sigma_f = {s2['mean'] / 1e3:7.2f} +- {s2['ci95_half_width'] / 1e3:6.2f}"
+                  f" kPa")
+        for q in ("rigidity_N_m", "flexural_strength_Pa"):
+            means = [summary[p][ang][q]["mean"] for ang in ANGLES]
+            spread = max(means) / min(means)
+            summary[p][f"{q}_max_over_min"] = spread
+            print(f"{p:9s} {q}: largest / smallest orientation mean = {spread:.3f}")
+            if p == "random" and spread > 1.10:
+                failed = True
+    (out / "isotropy.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
