@@ -11,7 +11,7 @@ for f in scenario.resolved.toml forces.csv breaks.csv summary.json snapshots.pvd
          snapshots/snapshot_000000.vtp; do
   [ -s "$work/a/$f" ] || fail "missing $f"
 done
-head -1 "$work/a/forces.csv" | grep -q '^time_s,cone_ice_load_N,cone_Fx_N,cone_Fy_N,cone_Fz_N,cone_Mx_Nm,cone_My_Nm,cone_Mz_Nm,cone_contacts,broken_bonds$' ||
+head -1 "$work/a/forces.csv" | grep -q '^time_s,cone_ice_load_N,cone_ice_load_mean_N,cone_ice_load_max_N,cone_Fx_N,cone_Fy_N,cone_Fz_N,cone_Mx_Nm,cone_My_Nm,cone_Mz_Nm,cone_contacts,broken_bonds$' ||
   fail "forces.csv header: $(head -1 "$work/a/forces.csv")"
 head -1 "$work/a/breaks.csv" | grep -q '^time_s,step,bond,particle_i,particle_j,mode,' || fail "breaks.csv header"
 [ "$(wc -l < "$work/a/breaks.csv")" -gt 1 ] || fail "no bond broke"
@@ -37,13 +37,25 @@ diff <(grep -v '^threads = ' "$work/a/scenario.resolved.toml") \
 "$icedem" run "$scenario" --out "$work/b" --force --quiet --duration 0.01 || fail "--force"
 [ ! -e "$work/b/snapshots/snapshot_000003.vtp" ] || fail "--force left a stale snapshot behind"
 # --resume --duration extends a finished run: the same rows as a run that long from the start,
-# plus the row written at the old end
+# plus the row written at the old end, which splits the output interval it falls in: the two
+# rows' impulses (interval mean x interval) add up to that of the long run's one row
 "$icedem" run "$scenario" --out "$work/short" --duration 0.1 --quiet || fail "short run"
 "$icedem" run --resume --out "$work/short" --duration 0.2 --quiet || fail "extension"
 "$icedem" run "$scenario" --out "$work/long" --duration 0.2 --quiet || fail "long run"
 grep -q '^duration = 0.2$' "$work/short/scenario.resolved.toml" || fail "extension not recorded"
 extra=$(diff "$work/long/forces.csv" "$work/short/forces.csv" | grep -c '^>')
 missing=$(diff "$work/long/forces.csv" "$work/short/forces.csv" | grep -c '^<')
-[ "$missing" -eq 0 ] && [ "$extra" -le 1 ] || fail "extended run: $missing rows missing, $extra extra"
+[ "$missing" -le 1 ] && [ "$extra" -le $((missing + 1)) ] ||
+  fail "extended run: $missing rows missing, $extra extra"
+python3 - "$work/long/forces.csv" "$work/short/forces.csv" <<'PY' || fail "extended run: the split interval's impulse differs"
+import csv, sys
+def rows(path):
+    return [(float(r["time_s"]), float(r["cone_ice_load_mean_N"])) for r in csv.DictReader(open(path))]
+def impulse(rs):
+    return sum(m * (t - rs[k - 1][0]) for k, (t, m) in enumerate(rs) if k > 0)
+long, short = rows(sys.argv[1]), rows(sys.argv[2])
+scale = sum(abs(m) for _, m in long) * 1e-6 + 1e-12
+assert abs(impulse(long) - impulse(short)) <= scale, (impulse(long), impulse(short), scale)
+PY
 cmp "$work/long/breaks.csv" "$work/short/breaks.csv" || fail "extended run: breaks.csv differs"
 echo PASS

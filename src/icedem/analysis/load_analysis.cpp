@@ -119,17 +119,23 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.structure = record.structure;
   a.options = s.analysis;
   const AnalysisScenario& o = s.analysis;
-  std::vector<double> t, f;
+  // the interval means keep every step's impulse: a load that varies faster than the output
+  // interval is averaged, not sampled (aliased)
+  a.record = record.has_interval() ? "interval_mean" : "instantaneous";
+  const std::vector<double>& load = record.has_interval() ? record.interval_mean : record.load;
+  std::vector<double> t, f, step_max;
   for (std::size_t k = 0; k < record.time.size(); ++k) {
     if (record.time[k] + 1e-12 < o.start_time) continue;
     t.push_back(record.time[k]);
-    f.push_back(record.load[k]);
+    f.push_back(load[k]);
+    if (record.has_interval()) step_max.push_back(record.interval_max[k]);
   }
   // the row written at the end of a run may fall between two output intervals: the analysis
   // needs an even sampling, so a last sample closer than half an interval is left out
   if (t.size() >= 3 && t[t.size() - 1] - t[t.size() - 2] < 0.5 * (t[1] - t[0])) {
     t.pop_back();
     f.pop_back();
+    if (!step_max.empty()) step_max.pop_back();
   }
   if (t.size() < 16) {
     throw InputError("", 0, "analysis.start_time",
@@ -139,6 +145,7 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.record_duration = t.back() - t.front();
   a.sample_rate = static_cast<double>(t.size() - 1) / a.record_duration;
   a.max_force = *std::max_element(f.begin(), f.end());
+  if (!step_max.empty()) a.max_step_force = *std::max_element(step_max.begin(), step_max.end());
   std::vector<double> filtered = f;
   if (o.lowpass_frequency > 0.0 && o.lowpass_frequency < 0.5 * a.sample_rate) {
     filtered = lowpass_zero_phase(f, a.sample_rate, o.lowpass_frequency);
@@ -242,7 +249,17 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
                   {"psd_segments", a.spectrum.segments}};
   j["sample_rate_Hz"] = a.sample_rate;
   j["record_duration_s"] = a.record_duration;
+  j["load_record"] = a.record;
+  j["load_record_definition"] =
+      a.record == "interval_mean"
+          ? "forces.csv's " + a.structure +
+                "_ice_load_mean_N: the impulse of every step over each output interval / the "
+                "interval; max_force_N, the peaks and the PSD all come from it"
+          : std::string(
+                "forces.csv's instantaneous load (a record without interval means); "
+                "max_force_N, the peaks and the PSD all come from it");
   j["max_force_N"] = a.max_force;
+  if (std::isfinite(a.max_step_force)) j["max_step_force_N"] = a.max_step_force;
   j["max_filtered_force_N"] = a.max_filtered_force;
   j["mean_peak_force_N"] = a.stats.mean;
   j["peak_force_std_N"] = a.stats.std_dev;

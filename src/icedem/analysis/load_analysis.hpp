@@ -34,11 +34,15 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
                                  const std::string& structure);
 
 struct LoadAnalysis {
-  std::string structure;            // whose load
-  AnalysisScenario options;         // every choice made
-  double sample_rate = 0.0;         // [Hz]
-  double record_duration = 0.0;     // analysed part [s]
+  std::string structure;         // whose load
+  AnalysisScenario options;      // every choice made
+  double sample_rate = 0.0;      // [Hz]
+  double record_duration = 0.0;  // analysed part [s]
+  // the record analysed: "interval_mean" (forces.csv's NAME_ice_load_mean_N, the mean of every
+  // step's load over each output interval) or, for a record without it, "instantaneous"
+  std::string record;
   double max_force = 0.0;           // of the analysed record, unfiltered [N]
+  double max_step_force = NAN;      // the largest load of any step in the analysed part [N]
   double max_filtered_force = 0.0;  // of the low-passed record the peaks come from [N]
   double floor = 0.0;               // absolute peak floor: floor_fraction x max_filtered_force [N]
   std::vector<double> time, load, filtered;  // the analysed record and its low-passed version

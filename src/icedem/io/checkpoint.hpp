@@ -25,7 +25,8 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+// 4: the ice run's state holds the output interval under way (the interval mean and maximum)
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 
 // Writes the complete dynamic state of `sim` and `user` (opaque bytes) to `path`: written to
 // path + ".tmp", flushed and fsync'ed, then renamed onto path (so a crash never leaves a half

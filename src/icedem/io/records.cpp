@@ -56,7 +56,8 @@ std::string forces_csv_header(const std::vector<std::string>& structure_names) {
   std::string head = "time_s";
   for (const std::string& n : structure_names) {
     head.append(
-        fmt::format(",{0}_ice_load_N,{0}_Fx_N,{0}_Fy_N,{0}_Fz_N,{0}_Mx_Nm,{0}_My_Nm,"
+        fmt::format(",{0}_ice_load_N,{0}_ice_load_mean_N,{0}_ice_load_max_N,{0}_Fx_N,{0}_Fy_N,{0}_"
+                    "Fz_N,{0}_Mx_Nm,{0}_My_Nm,"
                     "{0}_Mz_Nm,{0}_contacts",
                     n));
   }
@@ -68,9 +69,9 @@ std::string forces_csv_row(double time, int time_decimals,
                            const std::vector<StructureLoadSample>& loads, std::size_t broken) {
   std::string row = fmt::format("{:.{}f}", time, time_decimals);
   for (const StructureLoadSample& c : loads) {
-    row.append(fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{}", c.ice_load,
-                           c.force.x, c.force.y, c.force.z, c.moment.x, c.moment.y, c.moment.z,
-                           c.contacts));
+    row.append(fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{}",
+                           c.ice_load, c.interval_mean, c.interval_max, c.force.x, c.force.y,
+                           c.force.z, c.moment.x, c.moment.y, c.moment.z, c.contacts));
   }
   row.append(fmt::format(",{}\n", broken));
   return row;
@@ -103,9 +104,17 @@ LoadRecord read_load_record(const std::string& forces_csv, const std::string& st
                      structure.empty() ? "no structure's ice load in this record"
                                        : fmt::format("no ice load of a structure '{}'", structure));
   }
+  // the interval columns follow the instantaneous one (records of earlier versions lack them)
+  const bool interval = column + 2 < names.size() &&
+                        names[column + 1] == r.structure + "_ice_load_mean_N" &&
+                        names[column + 2] == r.structure + "_ice_load_max_N";
   for_each_row(in, forces_csv, names.size(), [&](const auto& cells, int n) {
     r.time.push_back(to_double(cells[0], forces_csv, n));
     r.load.push_back(to_double(cells[column], forces_csv, n));
+    if (interval) {
+      r.interval_mean.push_back(to_double(cells[column + 1], forces_csv, n));
+      r.interval_max.push_back(to_double(cells[column + 2], forces_csv, n));
+    }
   });
   return r;
 }
@@ -136,8 +145,8 @@ BreakRecord read_break_record(const std::string& breaks_csv) {
   };
   const std::ptrdiff_t c_time = column("time_s"), c_mode = column("mode"), c_x = column("x_m"),
                        c_y = column("y_m"), c_sigma = column("sigma_Pa"),
-                       c_bending = column("bending_sigma_Pa");
-  if (c_time != 0 || c_mode < 0 || c_x < 0 || c_y < 0 || c_sigma < 0) {
+                       c_bending = column("bending_sigma_Pa"), c_bond = column("bond");
+  if (c_time != 0 || c_mode < 0 || c_x < 0 || c_y < 0 || c_sigma < 0 || c_bond < 0) {
     throw InputError(breaks_csv, 1, "", "not a breaks.csv of icedem");
   }
   out.has_bending = c_bending >= 0;
@@ -148,6 +157,11 @@ BreakRecord read_break_record(const std::string& breaks_csv) {
     out.time.push_back(num(c_time));
     out.x.push_back(num(c_x));
     out.y.push_back(num(c_y));
+    const double bond = num(c_bond);
+    if (bond < 0.0 || bond != std::floor(bond) || bond > 4294967295.0) {
+      throw InputError(breaks_csv, n, "", fmt::format("bond '{}' is not a bond index", bond));
+    }
+    out.bond.push_back(static_cast<std::uint32_t>(bond));
     out.tension.push_back(cells[static_cast<std::size_t>(c_mode)] != "shear");
     out.sigma.push_back(num(c_sigma));
     if (out.has_bending) out.bending.push_back(num(c_bending));

@@ -1,6 +1,10 @@
 // The run's two record files, written and read by this one module:
-//  forces.csv: time_s, then per structure NAME_ice_load_N, NAME_Fx_N .. NAME_Fz_N,
-//              NAME_Mx_Nm .. NAME_Mz_Nm, NAME_contacts; then broken_bonds (bonds broken so far);
+//  forces.csv: time_s, then per structure NAME_ice_load_N (at the row's instant),
+//              NAME_ice_load_mean_N (the mean over the output interval that ends at the row: the
+//              impulse of every step in it divided by its length), NAME_ice_load_max_N (the
+//              largest load of any step in that interval), NAME_Fx_N .. NAME_Fz_N,
+//              NAME_Mx_Nm .. NAME_Mz_Nm, NAME_contacts; then broken_bonds (bonds broken so far).
+//              The first row (t = 0) closes no interval: its mean and maximum are its load;
 //  breaks.csv: one row per bond failure: time_s, step, bond, particle_i, particle_j, mode
 //              (tension | shear), x_m, y_m, z_m (where), sigma_Pa, tau_Pa (peak stresses) and
 //              bending_sigma_Pa (the bending part of sigma).
@@ -21,8 +25,10 @@ namespace icedem {
 
 // One structure's load at one instant.
 struct StructureLoadSample {
-  double ice_load = 0.0;  // the load against the drive direction [N]
-  Vec3 force, moment;     // [N], [N m]
+  double ice_load = 0.0;       // the load against the drive direction [N]
+  double interval_mean = 0.0;  // its mean over the output interval ending now [N]
+  double interval_max = 0.0;   // its largest value of any step in that interval [N]
+  Vec3 force, moment;          // [N], [N m]
   std::size_t contacts = 0;
 };
 
@@ -35,11 +41,14 @@ std::string forces_csv_row(double time, int time_decimals,
 // One structure's ice-load column of a forces.csv.
 struct LoadRecord {
   std::string structure;           // the structure whose ice load it is
-  std::vector<double> time, load;  // [s], [N]
+  std::vector<double> time, load;  // [s], [N] at the rows' instants
+  // the interval means and maxima [N]; empty for a record written before they were kept
+  std::vector<double> interval_mean, interval_max;
+  [[nodiscard]] bool has_interval() const { return !interval_mean.empty(); }
 };
 
 // Reads the `NAME_ice_load_N` column of forces.csv (the first structure's when `structure` is
-// empty).
+// empty) and, when the record has them, its interval mean and maximum.
 LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure);
 
 // ---- breaks.csv
@@ -50,10 +59,11 @@ void write_break_rows(std::FILE* f, const std::vector<BondBreak>& breaks, std::s
 
 // The columns of breaks.csv that the analysis uses, one entry per break.
 struct BreakRecord {
-  std::vector<double> time, x, y;  // [s], [m]
-  std::vector<bool> tension;       // false: shear
-  std::vector<double> sigma;       // peak tensile stress [Pa]
-  std::vector<double> bending;     // its bending part [Pa]; empty when the record predates it
+  std::vector<double> time, x, y;   // [s], [m]
+  std::vector<std::uint32_t> bond;  // the bond's index in the model
+  std::vector<bool> tension;        // false: shear
+  std::vector<double> sigma;        // peak tensile stress [Pa]
+  std::vector<double> bending;      // its bending part [Pa]; empty when the record predates it
   bool has_bending = false;
   [[nodiscard]] std::size_t size() const { return time.size(); }
 };

@@ -111,6 +111,12 @@ std::string IceRun::State::encode() const {
     put(static_cast<std::uint64_t>(e.file.size()));
     s.append(e.file);
   }
+  put(static_cast<std::uint64_t>(interval.size()));
+  for (const LoadInterval& l : interval) {
+    put(l.sum);
+    put(l.peak);
+    put(l.steps);
+  }
   return s;
 }
 
@@ -140,6 +146,14 @@ IceRun::State IceRun::State::decode(const std::string& bytes, const std::string&
     if (at + len > bytes.size()) throw CheckpointError(file + ": run state is truncated");
     e.file.assign(bytes.data() + at, len);
     at += len;
+  }
+  get(n);
+  if (n != r.max_load.size()) throw CheckpointError(file + ": run state is inconsistent");
+  r.interval.resize(n);
+  for (LoadInterval& l : r.interval) {
+    get(l.sum);
+    get(l.peak);
+    get(l.steps);
   }
   return r;
 }
@@ -174,6 +188,7 @@ IceRun IceRun::start(Scenario s, const fs::path& out, bool force) {
   prepare_run_folder(out, force, s);
   IceRun run(std::move(s), std::move(m), out, false);
   run.state_.max_load.assign(run.sim().structures.size(), 0.0);
+  run.state_.interval.assign(run.sim().structures.size(), LoadInterval{});
   run.state_.scenario_hash = scenario_hash(run.scenario_);
   run.set_cadence();
   run.open_records();
@@ -275,7 +290,10 @@ void IceRun::close_records() {
 void IceRun::write_forces_row() {
   for (std::size_t k = 0; k < loads_.size(); ++k) {
     const Structure& c = sim().structures[k];
-    loads_[k] = {ice_load(k), c.force, c.moment, c.contacts};
+    const double now = ice_load(k);
+    LoadInterval& l = state_.interval[k];
+    loads_[k] = {now, l.mean(now), l.max(now), c.force, c.moment, c.contacts};
+    l = LoadInterval{};
   }
   std::fputs(forces_csv_row(sim().time(), time_decimals_, loads_, sim().breaks.size()).c_str(),
              forces_);
@@ -430,7 +448,9 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
       simulation().step();
       const std::uint64_t step = sim().step_count();
       for (std::size_t k = 0; k < state_.max_load.size(); ++k) {
-        state_.max_load[k] = std::max(state_.max_load[k], ice_load(k));
+        const double load = ice_load(k);
+        state_.max_load[k] = std::max(state_.max_load[k], load);
+        state_.interval[k].add(load);
       }
       if (sim().breaks.size() > state_.breaks_written) write_new_breaks();
       if (step % force_every_ == 0 || step == total_steps_) write_forces_row();

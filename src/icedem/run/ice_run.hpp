@@ -6,6 +6,7 @@
 // and stops when asked to (e.g. the flag a signal handler sets).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -48,6 +49,25 @@ struct RunProgress {
 };
 std::string progress_line(const RunProgress& p);
 std::string duration_text(double seconds);  // "42 s", "3 min 05 s", "2 h 10 min"
+
+// The ice load over one output interval of forces.csv: the sum of the load of every step in it
+// (the impulse / dt) and its largest value. The row that closes the interval gets the mean,
+// sum / steps (= impulse / interval length), and the maximum; an interval of no step (the row at
+// t = 0) gets the load of its instant for both.
+struct LoadInterval {
+  double sum = 0.0;         // [N] (sum over steps of the load)
+  double peak = -INFINITY;  // [N]
+  std::uint64_t steps = 0;
+  void add(double load) {
+    sum += load;
+    peak = std::max(peak, load);
+    ++steps;
+  }
+  [[nodiscard]] double mean(double now) const {
+    return steps > 0 ? sum / static_cast<double>(steps) : now;
+  }
+  [[nodiscard]] double max(double now) const { return steps > 0 ? peak : now; }
+};
 
 enum class RunStatus : std::uint8_t { completed, interrupted, failed };
 
@@ -110,6 +130,8 @@ class IceRun {
     double wall_before = 0.0;         // wall-clock time of the earlier legs of the run [s]
     std::uint64_t scenario_hash = 0;  // of the resolved scenario, less what a resume may change
     std::vector<double> max_load;     // per structure [N]
+    // per structure, the output interval under way (a checkpoint may fall inside one)
+    std::vector<LoadInterval> interval;
     std::vector<PvdEntry> snapshots;
     [[nodiscard]] std::string encode() const;
     static State decode(const std::string& bytes, const std::string& file);
