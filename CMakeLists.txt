@@ -78,6 +78,7 @@ add_library(icedem_core STATIC
   src/icedem/analysis/psd.cpp
   src/icedem/analysis/iso19906.cpp
   src/icedem/analysis/load_analysis.cpp
+  src/icedem/analysis/statistics.cpp
   src/icedem/generate/sheet.cpp
   src/icedem/generate/bonding.cpp
   src/icedem/generate/random_sheet.cpp

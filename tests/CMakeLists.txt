@@ -22,6 +22,7 @@ add_executable(icedem_tests
   unit/test_scenario_schema.cpp
   unit/test_strength_scatter.cpp
   unit/test_load_record.cpp
+  unit/test_statistics.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
