@@ -88,6 +88,7 @@ add_library(icedem_core STATIC
   src/icedem/calibration/strength_fit.cpp
   src/icedem/run/bending_run.cpp
   src/icedem/run/sweep.cpp
+  src/icedem/run/ensemble.cpp
   src/icedem/run/ice_run.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
@@ -113,6 +114,7 @@ add_executable(icedem
   apps/icedem/cmd_report.cpp
   apps/icedem/cmd_calibrate.cpp
   apps/icedem/cmd_schema.cpp
+  apps/icedem/cmd_ensemble.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
 

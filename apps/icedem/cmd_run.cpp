@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -30,25 +31,6 @@ struct RunOpts : ScenarioOptions {
 
 // exit codes besides 0 and exit_bad_input
 constexpr int exit_failed = 3;  // the simulation stopped on a non-finite state
-
-volatile std::sig_atomic_t stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
-
-// SIGINT and SIGTERM only set a flag while the run steps: it stops after the step with a
-// checkpoint to resume from.
-struct StopOnSignals {
-  StopOnSignals() {
-    stop_signal = 0;
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-  }
-  ~StopOnSignals() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
-  StopOnSignals(const StopOnSignals&) = delete;
-  StopOnSignals& operator=(const StopOnSignals&) = delete;
-};
 
 // Analyses the ice-load record of a finished run; a record too short to analyse is reported, not
 // an error of the run.
@@ -94,7 +76,7 @@ int execute(IceRun& run, bool quiet) {
   RunOutcome outcome;
   {
     const StopOnSignals signals;
-    outcome = run.run(progress, [] { return static_cast<int>(stop_signal); });
+    outcome = run.run(progress, [] { return StopOnSignals::signal(); });
   }
   if (outcome.status != RunStatus::completed) {
     if (!quiet && tty) std::cerr << "\n";
@@ -159,6 +141,24 @@ int run_scenario(const RunOpts& o) {
 }
 
 }  // namespace
+
+namespace {
+// a lock-free atomic: safe in a signal handler and read by the ensemble's worker threads
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
+}  // namespace
+
+StopOnSignals::StopOnSignals() {
+  stop_signal = 0;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+StopOnSignals::~StopOnSignals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+int StopOnSignals::signal() { return stop_signal.load(); }
 
 std::vector<Override> overrides_of(const ScenarioOptions& o) {
   std::vector<Override> out = parse_overrides(o.sets);

@@ -24,6 +24,18 @@ void add_analyze_command(CLI::App& app, Action& run);
 void add_report_command(CLI::App& app, Action& run);
 void add_calibrate_command(CLI::App& app, Action& run);
 void add_schema_command(CLI::App& app, Action& run);  // the scenario keys (--markdown)
+void add_ensemble_command(CLI::App& app, Action& run);
+
+// While one lives, SIGINT and SIGTERM only set a flag (signal() returns it, 0 before): the runs
+// stop after their step with a checkpoint to resume from.
+class StopOnSignals {
+ public:
+  StopOnSignals();
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+  static int signal();
+};
 
 // The scenario options of `icedem run` and `icedem check`.
 struct ScenarioOptions {

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   icedem::cli::add_analyze_command(app, run);
   icedem::cli::add_report_command(app, run);
   icedem::cli::add_calibrate_command(app, run);
+  icedem::cli::add_ensemble_command(app, run);
   icedem::cli::add_schema_command(app, run);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,124 @@
+// `icedem ensemble SCENARIO --runs N`: N realisations of a scenario (run/ensemble.hpp), a
+// progress line as each run starts and ends, the statistics across them at the end.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "icedem/io/input_error.hpp"
+#include "icedem/run/ensemble.hpp"
+#include "icedem/run/ice_run.hpp"
+
+namespace icedem::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int exit_failed = 3;  // a run stopped on a non-finite state or could not run
+
+struct EnsembleOpts {
+  EnsembleOptions ensemble;
+  std::string out;
+  double duration = 0.0;
+  bool quiet = false;
+};
+
+std::string progress_text(const EnsembleProgress& p) {
+  const EnsembleRun& r = *p.run;
+  if (p.started) {
+    return fmt::format("{} (seed {}) {}", r.name, r.seed,
+                       r.state == EnsembleRunState::interrupted ? "resumed" : "started");
+  }
+  std::string what;
+  if (r.state == EnsembleRunState::completed) {
+    what = fmt::format("completed (max {:.1f} N, {:.0f} peaks, mean peak {:.1f} N)",
+                       r.stats.max_force, r.stats.peak_count, r.stats.mean_peak);
+  } else if (r.state == EnsembleRunState::failed) {
+    what = "failed: " + r.message;
+  } else {
+    what = "interrupted";
+  }
+  const double eta = p.done > 0 ? p.elapsed / p.done * static_cast<double>(p.total - p.done) : NAN;
+  return fmt::format("{} (seed {}) {} in {} [{} of {} runs, {} elapsed, ETA {}]", r.name, r.seed,
+                     what, duration_text(r.wall), p.done, p.total, duration_text(p.elapsed),
+                     duration_text(eta));
+}
+
+int run_ensemble_command(EnsembleOpts& o) {
+  if (o.ensemble.resume && o.out.empty() && o.ensemble.scenario.empty()) {
+    throw InputError("", 0, "--resume", "needs --out DIR, the ensemble to continue");
+  }
+  if (!o.ensemble.resume && o.ensemble.scenario.empty()) {
+    throw InputError("", 0, "SCENARIO", "give a scenario file");
+  }
+  if (o.duration > 0.0) {
+    if (o.ensemble.resume) throw InputError("", 0, "--duration", "cannot change on --resume");
+    o.ensemble.sets.push_back(fmt::format("run.duration={}", o.duration));
+  }
+  const fs::path out = !o.out.empty()
+                           ? fs::path(o.out)
+                           : fs::path(fs::path(o.ensemble.scenario).stem().string() + "-ensemble");
+  Ensemble e = plan_ensemble(o.ensemble, out);
+  prepare_ensemble_folder(e, o.ensemble.force);
+  if (!o.quiet) {
+    std::cerr << fmt::format(
+        "ensemble of {} run(s) of {}, {} at a time{}, into {}\n", e.runs.size(), e.scenario_file,
+        e.jobs, e.threads_per_run > 0 ? fmt::format(" ({} thread(s) each)", e.threads_per_run) : "",
+        out.string());
+  }
+  std::function<void(const EnsembleProgress&)> progress;
+  if (!o.quiet) progress = [](const EnsembleProgress& p) { std::cerr << progress_text(p) << "\n"; };
+  int sig = 0;
+  {
+    const StopOnSignals signals;
+    sig = run_ensemble(e, progress, [] { return StopOnSignals::signal(); });
+  }
+  std::cout << ensemble_result_text(e) << "\n";
+  if (sig != 0) {
+    std::cerr << fmt::format(
+        "icedem: stopped by signal {}; continue with: icedem ensemble --resume --out {}\n", sig,
+        out.string());
+    return 128 + sig;
+  }
+  for (const EnsembleRun& r : e.runs) {
+    if (r.state == EnsembleRunState::failed) {
+      std::cerr << fmt::format("icedem: error: {} (seed {}) failed: {}\n", r.name, r.seed,
+                               r.message);
+      return exit_failed;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_ensemble_command(CLI::App& app, Action& run) {
+  auto o = std::make_shared<EnsembleOpts>();
+  auto* cmd = app.add_subcommand(
+      "ensemble", "Run N realisations of a scenario (seeds 1..N) and their statistics");
+  cmd->add_option("SCENARIO", o->ensemble.scenario,
+                  "Scenario file (TOML); not needed with --resume");
+  cmd->add_option("--runs", o->ensemble.runs, "Number of runs, seeds 1..N")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seeds", o->ensemble.seeds, "The seeds instead of 1..N (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jobs", o->ensemble.jobs, "Runs at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--out", o->out, "Ensemble folder (default: SCENARIO's name + '-ensemble')");
+  cmd->add_option("--set", o->ensemble.sets, "Override a scenario value of every run, KEY=VALUE")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  cmd->add_option("--duration", o->duration, "Simulated time of each run [s] (run.duration)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--resume", o->ensemble.resume,
+                "Continue the ensemble in --out: finished runs are kept, the others resumed");
+  cmd->add_flag("--force", o->ensemble.force, "Replace an existing ensemble folder");
+  cmd->add_flag("--quiet", o->quiet, "No progress lines");
+  cmd->callback([o, &run] { run = [o] { return run_ensemble_command(*o); }; });
+}
+
+}  // namespace icedem::cli
