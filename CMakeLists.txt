@@ -79,6 +79,7 @@ add_library(icedem_core STATIC
   src/icedem/analysis/iso19906.cpp
   src/icedem/analysis/load_analysis.cpp
   src/icedem/analysis/statistics.cpp
+  src/icedem/analysis/breaking.cpp
   src/icedem/generate/sheet.cpp
   src/icedem/generate/bonding.cpp
   src/icedem/generate/random_sheet.cpp

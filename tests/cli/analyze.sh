@@ -18,6 +18,22 @@ for key in max_force_N mean_peak_force_N peak_force_std_N peak_count median_peak
 done
 peaks=$(($(wc -l < "$work/peaks.csv") - 1))
 grep -q "\"peak_count\": $peaks," "$work/summary.json" || fail "peak_count is not the rows of peaks.csv ($peaks)"
+# the analysed record is the interval means; the breaking events are breaking.csv's rows
+grep -q '"load_record": "interval_mean"' "$work/analysis.json" || fail "load_record not interval_mean"
+python3 - "$work" <<'PY' || fail "breaking length"
+import csv, json, statistics, sys
+a = json.load(open(sys.argv[1] + "/analysis.json"))
+b = a["breaking_length"]
+rows = list(csv.DictReader(open(sys.argv[1] + "/breaking.csv")))
+assert b["events"] == len(rows) > 0, (b["events"], len(rows))
+lengths = [float(r["breaking_length_m"]) for r in rows if r["breaking_length_m"]]
+assert b["events_with_length"] == len(lengths)
+assert abs(b["median_m"] - statistics.median(lengths)) <= 1e-5 * abs(b["median_m"]), b["median_m"]
+assert all(int(r["piece_particles"]) >= b["min_piece"] for r in rows)
+assert b["sheet_characteristic_length_m"] > 0 and b["ice_characteristic_length_m"] > 0
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["median_breaking_length_m"] == b["median_m"]
+PY
 # a higher floor keeps fewer peaks; the reference is compared
 "$icedem" analyze "$work" --set analysis.lowpass_frequency=0 --set analysis.floor_fraction=0.9 \
   --reference "$reference" || fail "analyze"

@@ -11,8 +11,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "icedem/analysis/statistics.hpp"
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/scenario/model.hpp"
 
 namespace icedem {
 
@@ -109,9 +111,47 @@ LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& s) {
       read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
   LoadAnalysis a = analyze_load(record, s);
   const fs::path breaks = fs::path(dir) / "breaks.csv";
-  if (fs::exists(breaks)) a.failure = summarize_failure(breaks.string(), s, a.structure);
+  if (fs::exists(breaks)) {
+    a.failure = summarize_failure(breaks.string(), s, a.structure);
+    analyze_breaking(a, breaks.string(), s);
+  }
   write_load_analysis(dir, a, s);
   return a;
+}
+
+void analyze_breaking(LoadAnalysis& a, const std::string& breaks_csv, const Scenario& s) {
+  const double h = s.ice.thickness, e = s.analysis.elastic_modulus, nu = s.analysis.poisson_ratio;
+  const double foundation = s.water.density * s.run.gravity;
+  if (foundation > 0.0) {
+    a.ice_characteristic_length =
+        std::pow(e * h * h * h / (12.0 * (1.0 - nu * nu)) / foundation, 0.25);
+  }
+  std::size_t k = 0;
+  while (k < s.structures.size() && s.structures[k].name != a.structure) ++k;
+  if (k == s.structures.size()) {
+    a.breaking_note = "the analysed structure is not in the scenario";
+    return;
+  }
+  const StructureScenario& st = s.structures[k];
+  double radius = 0.0;
+  if (st.kind == StructureKind::cone) {
+    radius = 0.5 * st.waterline_diameter;
+  } else if (st.kind == StructureKind::cylinder) {
+    radius = 0.5 * st.diameter;
+  } else {
+    a.breaking_note = "the structure has no waterline circle (a cone or a cylinder has)";
+    return;
+  }
+  const BreakRecord r = read_break_record(breaks_csv);
+  const Model m = build_model(s);  // the bond graph of the sheet (the same for the same scenario)
+  a.sheet_characteristic_length = m.characteristic_length;
+  WaterlineGeometry g;
+  g.position = st.position;
+  g.velocity = st.velocity * st.direction;
+  g.drive = m.drive[k];
+  g.radius = radius;
+  a.breaking =
+      breaking_lengths(m.sim->particles.size(), m.sim->bonds.i, m.sim->bonds.j, r, g, breaks_csv);
 }
 
 LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
@@ -300,6 +340,50 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
     }
     j["failure"] = b;
   }
+  if (a.breaking) {
+    const BreakingLengths& b = *a.breaking;
+    {
+      auto p = fmt::output_file((out / "breaking.csv").string());
+      p.print("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
+      for (const BreakingEvent& e : b.events) {
+        p.print("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
+                std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
+      }
+    }
+    nlohmann::json bl;
+    bl["definition"] =
+        "a breaking event is a bond break that frees a piece of at least min_piece particles from "
+        "the intact sheet (the part with more than half of the particles); its crack is every "
+        "broken bond between the piece and the sheet by then; its breaking length is the largest "
+        "distance along the drive from the structure's waterline surface to a break of the crack "
+        "in front of the structure (docs/models.md)";
+    bl["min_piece"] = b.min_piece;
+    bl["events"] = b.events.size();
+    bl["events_with_length"] = b.lengths.size();
+    bl["smaller_pieces"] = b.small_pieces;
+    bl["file"] = "breaking.csv";
+    const auto num = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    bl["median_m"] = num(b.median);
+    bl["mean_m"] = num(summarize_sample(b.lengths).mean);
+    bl["p10_m"] = num(quantile(b.lengths, 0.1));
+    bl["p25_m"] = num(quantile(b.lengths, 0.25));
+    bl["p75_m"] = num(quantile(b.lengths, 0.75));
+    bl["p90_m"] = num(quantile(b.lengths, 0.9));
+    bl["sheet_characteristic_length_m"] = a.sheet_characteristic_length
+                                              ? nlohmann::json(*a.sheet_characteristic_length)
+                                              : nlohmann::json(nullptr);
+    bl["ice_characteristic_length_m"] = num(a.ice_characteristic_length);
+    if (a.sheet_characteristic_length) {
+      bl["median_over_sheet_characteristic_length"] =
+          num(b.median / *a.sheet_characteristic_length);
+    }
+    bl["median_over_ice_characteristic_length"] = num(b.median / a.ice_characteristic_length);
+    j["breaking_length"] = bl;
+  } else if (!a.breaking_note.empty()) {
+    j["breaking_length"] = {{"note", a.breaking_note}};
+  }
   write_text_atomic(out / "analysis.json", j.dump(2) + "\n");
 
   // the headline figures join the run's summary
@@ -315,6 +399,9 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
                           "median_peak_interval_s", "dominant_frequency_Hz", "iso19906_ralston_N",
                           "iso19906_croasdale_N"}) {
     summary[key] = j[key];
+  }
+  if (j.contains("breaking_length") && j["breaking_length"].contains("median_m")) {
+    summary["median_breaking_length_m"] = j["breaking_length"]["median_m"];
   }
   if (j.contains("failure") && j["failure"].contains("bending_failure_fraction")) {
     summary["bending_failure_fraction"] = j["failure"]["bending_failure_fraction"];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "icedem/analysis/breaking.hpp"
 #include "icedem/analysis/iso19906.hpp"
 #include "icedem/analysis/peaks.hpp"
 #include "icedem/analysis/psd.hpp"
@@ -55,15 +56,28 @@ struct LoadAnalysis {
   FrequencyBand iec_band{0.0, 0.0};
   nlohmann::json reference;  // the measured figures and the ratios to them; null when none
   std::optional<FailureSummary> failure;  // when the run folder holds a breaks.csv
+  // the breaking events and lengths (analysis/breaking.hpp), when the run folder holds a
+  // breaks.csv and the structure has a waterline (cone or cylinder); else why not
+  std::optional<BreakingLengths> breaking;
+  std::string breaking_note;
+  // the characteristic lengths (D / (rho_w g))^(1/4) of the modelled sheet (lattice theory; unset
+  // where there is none) and of the ice it stands for (E h^3 / (12 (1 - nu^2))) [m]
+  std::optional<double> sheet_characteristic_length;
+  double ice_characteristic_length = NAN;
 };
+
+// The breaking events of a run's breaks.csv (analysis/breaking.hpp) for the analysed structure,
+// with the sheet's bond graph rebuilt from the scenario; sets a.breaking (or a.breaking_note) and
+// the characteristic lengths. Throws InputError for a record that does not fit the scenario.
+void analyze_breaking(LoadAnalysis& a, const std::string& breaks_csv, const Scenario& s);
 
 // Analyses the record with the scenario's [analysis] choices. Throws InputError for a record
 // too short to analyse.
 LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& scenario);
 
-// Writes peaks.csv, psd.csv, load.csv (the analysed record and its low-passed version) and
-// analysis.json into dir and adds the headline figures to
-// dir/summary.json (created when missing).
+// Writes peaks.csv, psd.csv, load.csv (the analysed record and its low-passed version),
+// breaking.csv (the breaking events, when analysed) and analysis.json into dir and adds the
+// headline figures to dir/summary.json (created when missing).
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s);
 
 // The analysis of a run folder: its forces.csv (with the scenario's [analysis] choices) and, when

@@ -60,6 +60,7 @@ const std::set<std::string>& run_output_names() {
                                            "peaks.csv",
                                            "psd.csv",
                                            "load.csv",
+                                           "breaking.csv",
                                            "analysis.json",
                                            "report",
                                            "bending.csv",
