@@ -167,6 +167,9 @@ add_output_test(cli.report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.s
 # `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
 add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble)
+add_output_test(cli.ensemble_report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble_report.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble-report ${ICEDEM_PLOT_PYTHON})
 add_output_test(cli.calibrate "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh
          $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/scenarios/three-point-bending.toml
          ${ICEDEM_PLOT_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/cli-calibrate ${tiny_cone})

@@ -51,6 +51,11 @@ peaks = list(csv.DictReader(open(d + "/pooled-peaks.csv")))
 count = sum(len(list(csv.DictReader(open(f"{d}/run-00{k}/peaks.csv")))) for k in (1, 2, 3))
 assert len(peaks) == count == e["pooled"]["peak_force_N"]["count"], (len(peaks), count)
 assert sum(e["pooled"]["peak_force_N"]["histogram"]["counts"]) == count
+# the breaking lengths: each run's median, and all the events pooled
+assert e["statistics"]["median_breaking_length_m"]["n"] == 3
+events = sum(len([r for r in csv.DictReader(open(f"{d}/run-00{k}/breaking.csv")) if r["breaking_length_m"]])
+             for k in (1, 2, 3))
+assert e["pooled"]["breaking_length_m"]["count"] == events > 0, events
 print("statistics OK")
 PY
 # stopped by SIGINT in its second run, then resumed: the same files as without the stop

@@ -143,6 +143,25 @@ nlohmann::json distribution_json(const std::vector<double>& v, int bins = 20) {
   return j;
 }
 
+// The breaking lengths of a run's breaking.csv (its last column; events without one left out).
+std::vector<double> read_breaking_lengths(const fs::path& p) {
+  std::vector<double> out;
+  std::ifstream in(p);
+  if (!in) return out;
+  std::string line;
+  std::getline(in, line);
+  for (int n = 2; std::getline(in, line); ++n) {
+    const std::size_t comma = line.rfind(',');
+    if (line.empty() || comma == std::string::npos || comma + 1 == line.size()) continue;
+    try {
+      out.push_back(std::stod(line.substr(comma + 1)));
+    } catch (const std::exception&) {
+      throw InputError(p.string(), n, "", "not a breaking.csv row of icedem");
+    }
+  }
+  return out;
+}
+
 struct PeakRow {
   double time, force, interval;
 };
@@ -445,7 +464,7 @@ void write_ensemble_statistics(Ensemble& e) {
   for (const EnsembleStatistic& s : ensemble_statistics()) runs_csv += fmt::format(",{}", s.name);
   runs_csv += "\n";
   std::string pooled_csv = "seed,time_s,force_N,interval_s\n";
-  std::vector<double> forces, intervals;
+  std::vector<double> forces, intervals, lengths;
   nlohmann::ordered_json first_analysis;
   for (EnsembleRun& r : e.runs) {
     const fs::path dir = e.out / r.name;
@@ -462,6 +481,7 @@ void write_ensemble_statistics(Ensemble& e) {
         forces.push_back(p.force);
         if (std::isfinite(p.interval)) intervals.push_back(p.interval);
       }
+      for (double l : read_breaking_lengths(dir / "breaking.csv")) lengths.push_back(l);
       if (first_analysis.is_null() && fs::exists(dir / "analysis.json")) {
         first_analysis = read_json_file(dir / "analysis.json");
         j["example_run"] = r.name;
@@ -507,6 +527,7 @@ void write_ensemble_statistics(Ensemble& e) {
   j["statistics"] = stats;
   j["pooled"] = {{"peak_force_N", distribution_json(forces)},
                  {"peak_interval_s", distribution_json(intervals)},
+                 {"breaking_length_m", distribution_json(lengths)},
                  {"file", "pooled-peaks.csv"}};
   // what every run is compared with (the same scenario): ISO 19906 and the measured record
   if (!first_analysis.is_null()) {

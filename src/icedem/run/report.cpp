@@ -50,12 +50,20 @@ class RemoveOnExit {
 
 ReportResult write_report(const ReportOptions& o) {
   const fs::path dir = o.dir;
+  const bool ensemble = fs::exists(dir / "ensemble.json");  // an ensemble folder
   for (const char* needed : {"scenario.resolved.toml", "summary.json"}) {
-    if (!fs::exists(dir / needed)) {
+    if (!ensemble && !fs::exists(dir / needed)) {
       throw InputError("", 0, "DIR", fmt::format("'{}' holds no run (no {})", o.dir, needed));
     }
   }
-  if (!fs::exists(dir / "analysis.json") || !fs::exists(dir / "load.csv")) {
+  if (ensemble && (!fs::exists(dir / "runs.csv") || !fs::exists(dir / "pooled-peaks.csv"))) {
+    throw InputError("", 0, "DIR",
+                     fmt::format("'{}' holds an ensemble without its statistics (no runs.csv "
+                                 "and pooled-peaks.csv): continue it with `icedem ensemble "
+                                 "--resume --out {}`",
+                                 o.dir, o.dir));
+  }
+  if (!ensemble && (!fs::exists(dir / "analysis.json") || !fs::exists(dir / "load.csv"))) {
     throw InputError("", 0, "DIR",
                      fmt::format("'{}' holds no load analysis (no analysis.json and load.csv): "
                                  "run `icedem analyze {}` first",

@@ -1,6 +1,7 @@
-// `icedem report`: a self-contained HTML page with plots for a run folder (index.html and the
-// PNG plots, written by the built-in report.py with matplotlib). The page is written into a
-// fresh folder beside the target, which replaces the target only when the report is complete.
+// `icedem report`: a self-contained HTML page with plots for a run folder or an ensemble folder
+// (index.html and the PNG plots, written by the built-in report.py with matplotlib). The page is
+// written into a fresh folder beside the target, which replaces the target only when the report is
+// complete.
 #pragma once
 
 #include <filesystem>

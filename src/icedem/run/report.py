@@ -1,9 +1,13 @@
-"""icedem report: one self-contained HTML page for a run folder.
+"""icedem report: one self-contained HTML page for a run folder or an ensemble folder.
 
 `icedem report DIR` runs this script (built into the program) with Python 3, matplotlib and
 numpy (Debian: python3-matplotlib, python3-numpy):
 
     python3 - RUN_DIR REPORT_DIR
+
+An ensemble folder (written by `icedem ensemble`, holding ensemble.json) gets the pooled peak
+histograms, the statistics across its runs with their 95 % intervals beside the tank's figures
+and ISO 19906, the runs' values, and the top views of one run.
 
 It reads what `icedem run` and `icedem analyze` wrote (summary.json, analysis.json,
 scenario.resolved.toml, load.csv, peaks.csv, psd.csv, breaks.csv, snapshots.pvd and its .vtp
@@ -516,10 +520,166 @@ pre {{ background: #f6f8fa; padding: 0.5em; overflow-x: auto; font-size: 0.8em; 
         f.write(page)
 
 
+# ---------------------------------------------------------------------------------------------
+# an ensemble folder
+
+ENSEMBLE_ROWS = [  # statistic, label, digits, the measured figure's key in the reference
+    ("max_force_N", "maximum ice load [N]", 1, "max_force_N"),
+    ("mean_peak_force_N", "mean peak [N]", 1, "mean_peak_force_N"),
+    ("peak_count", "peaks", 1, None),
+    ("median_peak_interval_s", "median peak interval [s]", 3, "peak_interval_range_s"),
+    ("dominant_frequency_Hz", "PSD maximum [Hz]", 2, "psd_peak_frequency_Hz"),
+    ("broken_bonds", "broken bonds", 0, None),
+    ("median_breaking_length_m", "median breaking length [m]", 3, None),
+]
+
+
+def plot_ensemble_statistics(out_dir, ens, anchors):
+    """Each run's maximum and mean peak, the ensemble mean with its 95 % interval, the tank's
+    figure and ISO 19906."""
+    stats = ens["statistics"]
+    reference = anchors.get("reference") or {}
+    seeds = [r["seed"] for r in ens["run_states"] if r["state"] == "completed"]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
+    for ax, (key, title, ref_key) in zip(axes, [("max_force_N", "Maximum ice load", "max_force_N"),
+                                                ("mean_peak_force_N", "Mean peak",
+                                                 "mean_peak_force_N")]):
+        st = stats[key]
+        pairs = [(s, v) for s, v in zip(seeds, st["values"]) if v is not None]
+        ax.plot([p[0] for p in pairs], [p[1] for p in pairs], "o", color="C0", label="runs")
+        if st["mean"] is not None:
+            ax.axhline(st["mean"], color="C0", lw=1.2, label=f"ensemble mean {st['mean']:.1f} N")
+        if st["ci95_low"] is not None:
+            ax.axhspan(st["ci95_low"], st["ci95_high"], color="C0", alpha=0.15,
+                       label="95 % interval of the mean")
+        if ref_key in reference:
+            ax.axhline(reference[ref_key], color="k", ls="--", lw=0.9,
+                       label=f"HSVA measured {reference[ref_key]:g} N")
+        if key == "max_force_N":
+            for name, colour in (("ralston", "C3"), ("croasdale", "C2")):
+                v = anchors.get(f"iso19906_{name}_N")
+                if v is not None:
+                    ax.axhline(v, color=colour, ls=":", lw=1.0,
+                               label=f"ISO 19906 {name.capitalize()} {v:.0f} N")
+        ax.set_xlabel("seed")
+        ax.set_ylabel("[N]")
+        ax.set_title(title)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return save(fig, out_dir, "ensemble_statistics.png")
+
+
+def measured_text(reference, key):
+    if not reference or key is None or key not in reference:
+        return "&ndash;"
+    v = reference[key]
+    if isinstance(v, list):
+        return f"{v[0]:g}-{v[1]:g}"
+    return f"{v:g}"
+
+
+def write_ensemble_page(out_dir, ens_dir, ens, runs, plots, example):
+    e = html.escape
+    anchors = ens.get("anchors", {})
+    reference = anchors.get("reference")
+    stats = ens["statistics"]
+    rows = []
+    for key, label, digits, ref_key in ENSEMBLE_ROWS:
+        st = stats.get(key, {})
+        iso = "&ndash;"
+        if key == "max_force_N" and anchors.get("iso19906_ralston_N") is not None:
+            iso = (f"Ralston {fmt(anchors['iso19906_ralston_N'])}, Croasdale "
+                   f"{fmt(anchors['iso19906_croasdale_N'])} (breaking terms "
+                   f"{fmt(anchors.get('iso19906_ralston_breaking_N'))}, "
+                   f"{fmt(anchors.get('iso19906_croasdale_breaking_N'))})")
+        if key == "median_breaking_length_m" and anchors.get("sheet_characteristic_length_m"):
+            iso = f"l_c of the sheet {anchors['sheet_characteristic_length_m']:.3f} m"
+        interval = (f"{fmt(st.get('ci95_low'), digits)} &ndash; {fmt(st.get('ci95_high'), digits)}"
+                    if st.get("ci95_low") is not None else "&ndash;")
+        rows.append(f"<tr><td>{e(label)}</td><td>{fmt(st.get('mean'), digits)}</td>"
+                    f"<td>{interval}</td><td>{fmt(st.get('std'), digits)}</td>"
+                    f"<td>{st.get('n', 0)}</td><td>{measured_text(reference, ref_key)}</td>"
+                    f"<td>{iso}</td></tr>")
+    run_rows = "".join(
+        f"<tr><td>{e(r['seed'])}</td><td>{e(r['folder'])}</td><td>{e(r['state'])}</td>"
+        f"<td>{e(r['max_force_N'])}</td><td>{e(r['mean_peak_force_N'])}</td>"
+        f"<td>{e(r['peak_count'])}</td><td>{e(r['median_breaking_length_m'])}</td></tr>"
+        for r in runs)
+    figures = "".join(
+        f"<figure>{image(out_dir, name, alt)}<figcaption>{e(alt)}</figcaption></figure>"
+        for name, alt in plots if name)
+    pooled = ens["pooled"]
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>icedem ensemble report: {e(ens.get('title', ''))}</title>
+<style>
+body {{ font-family: sans-serif; max-width: 1150px; margin: 1em auto; padding: 0 1em; color: #222; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }}
+td, th {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }}
+thead th {{ background: #eef2f6; }}
+img {{ max-width: 100%; }}
+figure {{ margin: 1em 0; }}
+figcaption {{ font-size: 0.85em; color: #555; }}
+</style></head><body>
+<h1>{e(ens.get('title', 'icedem ensemble'))}: an ensemble of {ens['runs']} runs</h1>
+<p>Ensemble folder <code>{e(os.path.basename(os.path.abspath(ens_dir)))}</code>: scenario
+<code>{e(str(ens.get('scenario', '')))}</code>, <code>--set</code> {e(' '.join(ens.get('set', [])) or 'none')},
+seeds {e(', '.join(str(s) for s in ens.get('seeds', [])))}; {ens['completed_runs']} run(s)
+completed, status {e(ens['status'])}.</p>
+<h2>Statistics across the runs beside the tank and ISO 19906</h2>
+<table><thead><tr><th>statistic</th><th>ensemble mean</th><th>95 % interval of the mean</th>
+<th>std across runs</th><th>runs</th><th>HSVA test 1010 (measured)</th><th>ISO 19906 / l_c</th>
+</tr></thead><tbody>{''.join(rows)}</tbody></table>
+<p>{e(ens.get('interval', ''))}. Pooled over the runs: {pooled['peak_force_N']['count']} peaks
+(median {fmt(pooled['peak_force_N'].get('median'))} N), {pooled['peak_interval_s']['count']}
+intervals (median {fmt(pooled['peak_interval_s'].get('median'), 3)} s).</p>
+{figures}
+<h2>Runs</h2>
+<table><thead><tr><th>seed</th><th>folder</th><th>state</th><th>max [N]</th><th>mean peak [N]</th>
+<th>peaks</th><th>median breaking length [m]</th></tr></thead><tbody>{run_rows}</tbody></table>
+<p>The top views are those of <code>{e(example or '')}</code>; every run folder has its own
+report (<code>icedem report {e(os.path.basename(os.path.abspath(ens_dir)))}/{e(example or 'run-SSS')}</code>).</p>
+</body></html>
+"""
+    with open(os.path.join(out_dir, "index.html"), "w", encoding="utf-8") as f:
+        f.write(page)
+
+
+def ensemble_main(ens_dir, out_dir):
+    ens = read_json(os.path.join(ens_dir, "ensemble.json"))
+    if "statistics" not in ens:
+        fail(f"{os.path.join(ens_dir, 'ensemble.json')}: no statistics yet (the ensemble has not "
+             "ended: continue it with `icedem ensemble --resume`)")
+    pooled = read_csv(os.path.join(ens_dir, "pooled-peaks.csv"))
+    with open(os.path.join(ens_dir, "runs.csv"), newline="", encoding="utf-8") as f:
+        runs = list(csv.DictReader(f))
+    os.makedirs(out_dir, exist_ok=True)
+    anchors = ens.get("anchors", {})
+    example = ens.get("example_run")
+    plots = [(plot_histograms(out_dir, pooled, anchors.get("reference")),
+              f"Peak forces and peak intervals pooled over the {ens['completed_runs']} completed "
+              "runs"),
+             (plot_ensemble_statistics(out_dir, ens, anchors),
+              "Each run's maximum and mean peak with the ensemble mean and its 95 % interval")]
+    if example:
+        run_dir = os.path.join(ens_dir, example)
+        with open(os.path.join(run_dir, "scenario.resolved.toml"), "rb") as f:
+            scenario = tomllib.load(f)
+        analysis = read_json(os.path.join(run_dir, "analysis.json"))
+        top, times = plot_top_views(out_dir, run_dir, scenario, analysis)
+        plots.append((top, f"Top views of {example} at t = " +
+                      ", ".join(f"{t:.2f}" for t in times) + " s"))
+    write_ensemble_page(out_dir, ens_dir, ens, runs, plots, example)
+    return 0
+
+
 def main(argv):
     if len(argv) != 3:
         fail("usage: python3 - RUN_DIR REPORT_DIR", 1)
     run_dir, out_dir = argv[1], argv[2]
+    if os.path.exists(os.path.join(run_dir, "ensemble.json")):
+        return ensemble_main(run_dir, out_dir)
     summary = read_json(os.path.join(run_dir, "summary.json"))
     analysis = read_json(os.path.join(run_dir, "analysis.json"))
     resolved = os.path.join(run_dir, "scenario.resolved.toml")
