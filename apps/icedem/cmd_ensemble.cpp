@@ -54,10 +54,8 @@ int run_ensemble_command(EnsembleOpts& o) {
   if (!o.ensemble.resume && o.ensemble.scenario.empty()) {
     throw InputError("", 0, "SCENARIO", "give a scenario file");
   }
-  if (o.duration > 0.0) {
-    if (o.ensemble.resume) throw InputError("", 0, "--duration", "cannot change on --resume");
-    o.ensemble.sets.push_back(fmt::format("run.duration={}", o.duration));
-  }
+  // --duration is one more --set (on --resume it must be the one the ensemble was started with)
+  if (o.duration > 0.0) o.ensemble.sets.push_back(fmt::format("run.duration={}", o.duration));
   const fs::path out = !o.out.empty()
                            ? fs::path(o.out)
                            : fs::path(fs::path(o.ensemble.scenario).stem().string() + "-ensemble");

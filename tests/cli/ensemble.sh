@@ -28,6 +28,13 @@ done
 for f in ensemble.json ensemble.csv runs.csv pooled-peaks.csv run-003/forces.csv; do
   cmp "$work/a/$f" "$work/b/$f" || fail "$f differs between --jobs 2 and --jobs 1"
 done
+# the same command with --resume: the finished ensemble is kept as it is
+before=$(md5sum "$work/a/run-001/forces.csv" "$work/a/ensemble.json")
+"$icedem" ensemble "$scenario" --runs 3 --jobs 2 --out "$work/a" "${opts[@]}" --resume > /dev/null \
+  2> "$work/again.err" || fail "resume of a finished ensemble: $(cat "$work/again.err")"
+grep -q 'started\|resumed' "$work/again.err" && fail "a finished run ran again: $(cat "$work/again.err")"
+[ "$(md5sum "$work/a/run-001/forces.csv" "$work/a/ensemble.json")" = "$before" ] ||
+  fail "resuming a finished ensemble changed it"
 # the statistics are those of the runs, with t_{0.975,2} = 4.302653
 python3 - "$work/a" <<'PY' || fail "statistics"
 import csv, json, math, sys

@@ -59,6 +59,8 @@ std::uint64_t plan_hash(const std::string& file, const std::vector<Override>& ov
   std::vector<Override> ov = overrides;
   ov.push_back({"run.seed", "0"});
   Scenario s = load_scenario(file, ov);
+  s.file.clear();  // the same file however its path is spelt
+  s.source.clear();
   s.run.duration = 1.0;  // what a resume of a run may change
   s.run.threads = 0;
   s.output.progress_interval = 1.0;
