@@ -28,6 +28,8 @@ struct EnsembleOpts {
 
 std::string progress_text(const EnsembleProgress& p) {
   const EnsembleRun& r = *p.run;
+  if (p.step != nullptr)
+    return fmt::format("{} (seed {}): {}", r.name, r.seed, progress_line(*p.step));
   if (p.started) {
     return fmt::format("{} (seed {}) {}", r.name, r.seed,
                        r.state == EnsembleRunState::interrupted ? "resumed" : "started");

@@ -9,11 +9,14 @@ icedem=$1 scenario=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 # the strength scatter makes the realisations differ
-opts=(--duration 0.15 --set bond.strength_distribution=weibull --set bond.weibull_modulus=5)
+opts=(--duration 0.15 --set bond.strength_distribution=weibull --set bond.weibull_modulus=5
+      --set output.progress_interval=0.05)
 
 "$icedem" ensemble "$scenario" --runs 3 --jobs 2 --out "$work/a" "${opts[@]}" 2> "$work/a.err" ||
   fail "ensemble: $(cat "$work/a.err")"
 grep -q 'run-002 (seed 2) completed' "$work/a.err" || fail "no progress line: $(cat "$work/a.err")"
+grep -q 'run-00[123] (seed [123]): t = .* s of 0.15 s' "$work/a.err" ||
+  fail "no progress line of a run under way: $(cat "$work/a.err")"
 for f in ensemble.json ensemble.csv runs.csv pooled-peaks.csv run-001/forces.csv run-003/analysis.json; do
   [ -s "$work/a/$f" ] || fail "missing $f"
 done

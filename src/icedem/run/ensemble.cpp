@@ -327,6 +327,7 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
   e.jobs = std::max(1, std::min(o.jobs > 0 ? o.jobs : cores, static_cast<int>(e.runs.size())));
   // several runs at once share the cores (unless the scenario sets run.threads itself)
   e.threads_per_run = e.jobs > 1 ? std::max(1, cores / e.jobs) : 0;
+  e.run_progress_every = e.runs.front().scenario.output.progress_interval * e.jobs;
   return e;
 }
 
@@ -384,10 +385,10 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
   std::atomic<int> done{0}, stopped{0}, interrupted{0};
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto report = [&](const EnsembleRun& r, bool started) {
+  const auto report = [&](const EnsembleRun& r, bool started, const RunProgress* step) {
     if (!progress) return;
     const std::lock_guard<std::mutex> lock(print);
-    progress({done.load(), static_cast<int>(todo.size()), seconds_since(t0), &r, started});
+    progress({done.load(), static_cast<int>(todo.size()), seconds_since(t0), &r, started, step});
   };
   const auto check = [&]() -> int {
     if (const int s = stop ? stop() : 0; s != 0) stopped = s;
@@ -400,7 +401,13 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
       EnsembleRun& r = e.runs[todo[k]];
       const fs::path dir = e.out / r.name;
       const auto t_run = std::chrono::steady_clock::now();
-      report(r, true);
+      report(r, true, nullptr);
+      auto last_step_report = t_run;
+      const IceRun::Progress stepping = [&](const RunProgress& p) {
+        if (p.last || seconds_since(last_step_report) < e.run_progress_every) return;
+        last_step_report = std::chrono::steady_clock::now();
+        report(r, false, &p);
+      };
       try {
         std::optional<IceRun> run;
         if (r.state == EnsembleRunState::interrupted) {
@@ -408,7 +415,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
         } else {
           run.emplace(IceRun::start(r.scenario, dir, fs::exists(dir)));
         }
-        const RunOutcome outcome = run->run({}, check);
+        const RunOutcome outcome = run->run(stepping, check);
         r.message = outcome.message;
         if (outcome.status == RunStatus::completed) {
           r.state = EnsembleRunState::completed;
@@ -430,7 +437,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
       }
       r.wall = seconds_since(t_run);
       if (r.state != EnsembleRunState::interrupted) ++done;
-      report(r, false);
+      report(r, false, nullptr);
     }
   };
   std::vector<std::thread> pool;

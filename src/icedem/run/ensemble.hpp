@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem {
@@ -60,6 +61,9 @@ struct Ensemble {
   std::vector<std::string> sets;
   int jobs = 1;
   int threads_per_run = 0;  // OpenMP threads of each run (0: the scenario's)
+  // wall-clock time between a run's progress reports: output.progress_interval x jobs, so that
+  // the lines come as often as those of one icedem run [s]
+  double run_progress_every = 2.0;
   bool resume = false;
   std::uint64_t hash = 0;  // of the scenario of every run but its seed
   std::vector<EnsembleRun> runs;
@@ -80,10 +84,13 @@ struct EnsembleProgress {
   double elapsed = 0.0;     // [s] since the ensemble started
   const EnsembleRun* run = nullptr;
   bool started = false;  // true: the run has just started (or resumed), false: it has ended
+  // set while the run steps (every Ensemble::run_progress_every of wall-clock time): where it is
+  const RunProgress* step = nullptr;
 };
 
 // Runs (or resumes) the runs not yet finished, `jobs` at a time, each analysed when it ends;
-// `progress` is called as a run starts and ends (from the worker threads, one at a time); `stop`
+// `progress` is called as a run starts and ends and, while it steps, every run_progress_every
+// (from the worker threads, one at a time); `stop`
 // (nonzero: the signal) is asked after every step of every run and stops them all with their
 // checkpoints. Then writes the ensemble's statistics (write_ensemble_statistics). Returns the
 // signal that stopped it (0: not stopped).
