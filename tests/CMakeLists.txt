@@ -24,6 +24,7 @@ add_executable(icedem_tests
   unit/test_load_record.cpp
   unit/test_statistics.cpp
   unit/test_breaking.cpp
+  unit/test_ensemble.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
