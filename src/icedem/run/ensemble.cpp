@@ -247,8 +247,14 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
       const std::string file = j.at("scenario").get<std::string>();
       const auto sets = j.at("set").get<std::vector<std::string>>();
       const auto planned = j.at("seeds").get<std::vector<std::int64_t>>();
+      if (planned.empty()) throw InputError(saved.string(), 0, "seeds", "no runs planned");
       const bool given_seeds = !o.seeds.empty() || o.runs > 0;
-      if ((!o.scenario.empty() && o.scenario != file) || (!o.sets.empty() && o.sets != sets) ||
+      const auto same_file = [](const std::string& a, const std::string& b) {
+        std::error_code ec1, ec2;
+        return a == b || fs::weakly_canonical(a, ec1) == fs::weakly_canonical(b, ec2);
+      };
+      if ((!o.scenario.empty() && !same_file(o.scenario, file)) ||
+          (!o.sets.empty() && o.sets != sets) ||
           (given_seeds && (o.seeds.empty() ? planned.size() != static_cast<std::size_t>(o.runs) ||
                                                  planned.front() != 1
                                            : o.seeds != planned))) {
