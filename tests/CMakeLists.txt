@@ -165,6 +165,7 @@ find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
 add_output_test(cli.report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
+add_output_test(cli.ensemble_help "--resume" icedem ensemble --help)
 # `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
 add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble)

@@ -110,6 +110,27 @@ expect "exists; use --force" "$scenario" --runs 3 --out "$work/a" "${opts[@]}"
 expect "holds no ensemble" --resume --out "$work/single"
 expect "resume it with the same" "$scenario" --runs 5 --resume --out "$work/a"
 for k in 1 2 3 4; do [ ! -e "$work/bad$k" ] || fail "bad$k was written"; done
+# a scenario file changed since the ensemble started: its resume is refused
+cp "$scenario" "$work/s.toml"
+"$icedem" ensemble "$work/s.toml" --runs 2 --out "$work/changed" --duration 0.01 --quiet \
+  --set bond.strength_distribution=weibull --set bond.weibull_modulus=5 > /dev/null || fail "short ensemble"
+sed -i 's/^velocity = 0.5$/velocity = 0.4/' "$work/s.toml"
+grep -q '^velocity = 0.4$' "$work/s.toml" || fail "the test did not change the scenario"
+expect "changed since the ensemble was started" --resume --out "$work/changed"
+# runs that fail (a non-finite state) are named and left out; the command exits with 3
+out=$("$icedem" ensemble "$scenario" --runs 2 --out "$work/failing" --quiet "${opts[@]}" \
+  --set run.time_step=2e-3 --set output.force_interval=2e-3 --set run.allow_unstable_time_step=true \
+  --set bond.strength=1e15 2>&1 > /dev/null)
+rc=$?
+[ "$rc" -eq 3 ] || fail "failing runs: exit code $rc, expected 3 ($out)"
+printf '%s' "$out" | grep -q 'run-001 (seed 1) failed' || fail "the failed run is not named: $out"
+python3 - "$work/failing/ensemble.json" <<'PY' || fail "failed runs in ensemble.json"
+import json, sys
+e = json.load(open(sys.argv[1]))
+assert e["completed_runs"] == 0 and e["statistics"]["max_force_N"]["n"] == 0, e["completed_runs"]
+assert [r["state"] for r in e["run_states"]] == ["failed", "failed"]
+assert "message" in e["run_states"][0]
+PY
 # --seeds names the runs; --force replaces an ensemble
 "$icedem" ensemble "$scenario" --seeds 7,2 --out "$work/a" --force "${opts[@]}" --quiet > /dev/null ||
   fail "--seeds with --force"
