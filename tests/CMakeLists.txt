@@ -21,6 +21,10 @@ add_executable(icedem_tests
   unit/test_scenario_bending.cpp
   unit/test_scenario_schema.cpp
   unit/test_strength_scatter.cpp
+  unit/test_load_record.cpp
+  unit/test_statistics.cpp
+  unit/test_breaking.cpp
+  unit/test_ensemble.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp
@@ -161,6 +165,13 @@ find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
 add_output_test(cli.report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
+add_output_test(cli.ensemble_help "--resume" icedem ensemble --help)
+# `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
+add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble)
+add_output_test(cli.ensemble_report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble_report.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble-report ${ICEDEM_PLOT_PYTHON})
 add_output_test(cli.calibrate "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh
          $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/scenarios/three-point-bending.toml
          ${ICEDEM_PLOT_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/cli-calibrate ${tiny_cone})

@@ -25,7 +25,8 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// 4: a solid of revolution keeps two contact slots per particle (a concave profile touches twice)
+// 4: a solid of revolution keeps two contact slots per particle (a concave profile touches
+// twice); the ice run's state holds the output interval under way (its mean and maximum)
 inline constexpr std::uint32_t checkpoint_format_version = 4;
 
 // Writes the complete dynamic state of `sim` and `user` (opaque bytes) to `path`: written to
