@@ -152,9 +152,13 @@ int Revolved::contacts_concave(const Vec3& c, double r, WallHit* out) const {
       }
     }
     if (!same) found[nf++] = n;
-    if (nf > max_hits) {  // keep the nearest
-      std::sort(found, found + nf, [](const Near& x, const Near& y) { return x.d2 < y.d2; });
-      nf = max_hits;
+    if (nf > max_hits) {  // keep the nearest: the farthest goes
+      int far = 0;
+      for (int f = 1; f < nf; ++f) {
+        if (found[f].d2 > found[far].d2) far = f;
+      }
+      found[far] = found[nf - 1];
+      --nf;
     }
   }
   if (inside) {  // pushed out through the nearest surface
