@@ -83,14 +83,14 @@ int bond_strength(const BondOpts& o) {
           find_builtin_fit(o.packing, o.size_dispersion,
                            o.weibull_modulus > 0.0 ? "weibull" : "constant", o.weibull_modulus);
       if (builtin == nullptr) {
-        throw InputError("", 0, "--packing",
-                         fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
-                                     "with {}",
-                                     o.packing, o.size_dispersion,
-                                     o.weibull_modulus > 0.0
-                                         ? fmt::format("Weibull bond strengths of modulus {}",
-                                                       o.weibull_modulus)
-                                         : std::string("identical bond strengths")));
+        throw InputError(
+            "", 0, "--packing",
+            fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
+                        "with {}",
+                        o.packing, o.size_dispersion,
+                        o.weibull_modulus > 0.0
+                            ? fmt::format("Weibull bond strengths of modulus {}", o.weibull_modulus)
+                            : std::string("identical bond strengths")));
       }
       fit = *builtin;
     } else {

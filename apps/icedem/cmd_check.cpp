@@ -68,9 +68,10 @@ std::string plate_lines(const Model& m, const Scenario& s) {
   } else {
     out += random ? "# plate rigidity of the sheet: no lattice theory for random packing (the "
                     "bending tests of tools/isotropy.py measure it, docs/models.md)\n"
-                  : fmt::format("# plate rigidity of the sheet: no lattice theory for {} {} "
-                                "layers\n",
-                                m.sheet.layers, packing_name(s.ice.packing));
+                  : fmt::format(
+                        "# plate rigidity of the sheet: no lattice theory for {} {} "
+                        "layers\n",
+                        m.sheet.layers, packing_name(s.ice.packing));
   }
   out += fmt::format(
       "# the ice it stands for (analysis.elastic_modulus {:.4g} Pa, poisson_ratio {:.3g}): "

@@ -129,8 +129,7 @@ SheetInfo cut_specimen(const SheetSpec& beam, double orientation_deg, double gap
   // degrees is then the generated beam for an odd number of rows)
   std::uint32_t centre = pinfo.first;
   for (std::uint32_t p = pinfo.first; p < pinfo.first + pinfo.per_layer; ++p) {
-    if (std::hypot(sheet.x[p].x, sheet.x[p].y) <
-        std::hypot(sheet.x[centre].x, sheet.x[centre].y)) {
+    if (std::hypot(sheet.x[p].x, sheet.x[p].y) < std::hypot(sheet.x[centre].x, sheet.x[centre].y)) {
       centre = p;
     }
   }
@@ -193,11 +192,12 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   beam.origin = {-half * d, 0.0, 0.5 * d};
   ParticleStore& ps = sim_.particles;
   if (spec.cut) {
-    info_ = cut_specimen(beam, spec.orientation_deg, spec.gap_tolerance, spec.radius_multiplier,
-                         ps, sim_.bonds);
+    info_ = cut_specimen(beam, spec.orientation_deg, spec.gap_tolerance, spec.radius_multiplier, ps,
+                         sim_.bonds);
   } else {
     if (spec.orientation_deg != 0.0) {
-      throw std::invalid_argument("a generated beam lies along x: only a cut one has an orientation");
+      throw std::invalid_argument(
+          "a generated beam lies along x: only a cut one has an orientation");
     }
     info_ = make_sheet(beam, ps);
     const double y_mid = 0.5 * (info_.lo.y + info_.hi.y);

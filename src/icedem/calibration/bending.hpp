@@ -90,7 +90,7 @@ struct BendingSpec {
   // dispersion the rods would touch only the largest spheres (a point load on one grain); this
   // loads the whole section as a platen on a milled face does.
   bool kinematic = false;
-  double time_step = 0.0;            // [s]; 0: automatic
+  double time_step = 0.0;  // [s]; 0: automatic
   double time_step_safety = 0.5;
   bool allow_unstable_time_step = false;  // a set time step above the stability limit
   double sample_interval = 0.0;           // [s]; 0: the estimated time to failure / 1000
@@ -146,7 +146,7 @@ class BendingTest {
   BendingSpec spec_;
   Simulation sim_;
   SheetInfo info_;
-  double h_ = 0.0, b_ = 0.0;  // modelled thickness and width
+  double h_ = 0.0, b_ = 0.0;   // modelled thickness and width
   double platen_start_ = 0.0;  // the platen's axis at the start [m]
   double speed_ = 0.0, period_ = 0.0, t_fail_ = 0.0, interval_ = 0.0, max_deflection_ = 0.0;
   std::uint64_t steps_per_sample_ = 1;

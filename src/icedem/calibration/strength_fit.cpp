@@ -15,8 +15,6 @@
 
 namespace icedem {
 
-
-
 double StrengthFit::at(double ratio) const { return a * std::exp(-ratio / b) + c; }
 
 double StrengthFit::bond_strength(double ice_flexural_strength, double ratio) const {
@@ -193,9 +191,9 @@ StrengthFit parse_strength_fit(const std::string& text, const std::string& sourc
   if (j.contains("size_dispersion")) f.size_dispersion = num("size_dispersion");
   if (f.strength_distribution != "constant" && f.strength_distribution != "weibull" &&
       f.strength_distribution != "normal") {
-    throw std::runtime_error(fmt::format(
-        "{}: strength_distribution '{}' is not constant, weibull or normal", source,
-        f.strength_distribution));
+    throw std::runtime_error(
+        fmt::format("{}: strength_distribution '{}' is not constant, weibull or normal", source,
+                    f.strength_distribution));
   }
   f.source = source;
   return f;

@@ -20,15 +20,15 @@ struct StrengthFit {
   // pooled standard deviation of the tests that share a D/h (over sizes and seeds) [Pa]: the
   // scatter of a random packing's strength that no fit can remove (0: one test per ratio)
   double spread = 0.0;
-  int seeds = 1;  // seeds per (size, ratio) case
+  int seeds = 1;         // seeds per (size, ratio) case
   std::string settings;  // what the tests held fixed (packing, stiffnesses), in words
   // the sheet the fit is for: a scenario may use it only with the same packing and the same
   // bond-strength scatter (which lowers a sheet's strength below that of identical bonds)
-  std::string packing;                          // "square", "hexagonal", "random"
-  double size_dispersion = 0.0;                 // ice.size_dispersion of the tests
+  std::string packing;                             // "square", "hexagonal", "random"
+  double size_dispersion = 0.0;                    // ice.size_dispersion of the tests
   std::string strength_distribution = "constant";  // "constant", "weibull", "normal"
-  double strength_shape = 0.0;                  // Weibull modulus or normal CV; 0: constant
-  std::string source;    // where the fit was read from
+  double strength_shape = 0.0;                     // Weibull modulus or normal CV; 0: constant
+  std::string source;                              // where the fit was read from
 
   [[nodiscard]] double at(double ratio) const;  // sigma_f [Pa]
   // Eq. 6 (linear in the bond strength, which the tests confirm) [Pa]

@@ -138,8 +138,9 @@ int Revolved::contacts_concave(const Vec3& c, double r, WallHit* out) const {
     const double len2 = dr * dr + dz * dz;
     if (len2 == 0.0) continue;
     const double s = std::clamp(((pr - a.r) * dr + (pz - a.z) * dz) / len2, 0.0, 1.0);
-    const Near n{(pr - a.r - s * dr) * (pr - a.r - s * dr) + (pz - a.z - s * dz) * (pz - a.z - s * dz),
-                 a.r + s * dr, a.z + s * dz, k};
+    const Near n{
+        (pr - a.r - s * dr) * (pr - a.r - s * dr) + (pz - a.z - s * dz) * (pz - a.z - s * dz),
+        a.r + s * dr, a.z + s * dz, k};
     if (n.d2 < best.d2) best = n;
     if (inside || n.d2 >= r * r) continue;
     // the same closest point as an edge found before (their shared vertex): one contact

@@ -67,9 +67,9 @@ std::string settings_text(const Scenario& s) {
       packing_name(s.ice.packing),
       s.ice.size_dispersion > 0.0 ? fmt::format(" (size dispersion {:.3g})", s.ice.size_dispersion)
                                   : "",
-      scatter_text(s), s.bond.normal_stiffness, s.bond.shear_stiffness,
-      s.contact.normal_stiffness, s.contact.friction, s.bending.span / s.ice.thickness,
-      s.bending.quasi_static_periods, s.bending.kinematic ? ", loaded through its particles" : "");
+      scatter_text(s), s.bond.normal_stiffness, s.bond.shear_stiffness, s.contact.normal_stiffness,
+      s.contact.friction, s.bending.span / s.ice.thickness, s.bending.quasi_static_periods,
+      s.bending.kinematic ? ", loaded through its particles" : "");
 }
 
 std::string sweep_table(const std::vector<SweepCase>& cases, const StrengthFit& fit, double bond0) {
@@ -88,13 +88,14 @@ std::string sweep_table(const std::vector<SweepCase>& cases, const StrengthFit& 
         "| {:.3g} | {:.3f} | {} | {:.3g} | {} | {} | {:.4g} | {:.4g} | {:.3f} | {:.4g} | {:+.3f} | "
         "{} | {:.4g} | {} | {:.0f} |\n",
         c.size, c.ratio, c.seed, r.width, r.layers, r.particles, r.peak_force,
-        r.flexural_strength / 1e6,
-        r.flexural_strength / bond0, fitted / 1e6, (r.flexural_strength - fitted) / 1e6,
+        r.flexural_strength / 1e6, r.flexural_strength / bond0, fitted / 1e6,
+        (r.flexural_strength - fitted) / 1e6,
         r.theory_available ? field(r.slope / r.theory.slope, "{:.3f}") : "-",
         r.apparent_modulus / 1e6, r.broken, c.wall);
   }
   // per D/h over sizes and seeds: the scatter a fit cannot remove
-  md << "\n| D/h | tests | sigma_f / sigma_b: mean | standard deviation | coefficient of variation |\n"
+  md << "\n| D/h | tests | sigma_f / sigma_b: mean | standard deviation | coefficient of variation "
+        "|\n"
      << "|---|---|---|---|---|\n";
   std::vector<double> ratios;
   for (const SweepCase& c : cases) {
@@ -149,18 +150,17 @@ std::string sweep_csv(const std::vector<SweepCase>& cases, const StrengthFit* fi
     }
     const double x = modelled_ratio(c);
     const double fitted = fit != nullptr ? fit->at(x) : std::nan("");
-    csv +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},"
-                    "{:.1f},\n",
-                    c.size, c.ratio, c.seed, x, c.scenario.ice.particle_diameter, r.width,
-                    r.layers, r.rows,
-                    r.particles, r.bonds, field(r.peak_force), field(r.flexural_strength),
-                    field(r.flexural_strength / bond0, "{:.5g}"), field(fitted),
-                    field(r.flexural_strength - fitted, "{:.5g}"), field(r.first_break_force),
-                    field(r.slope), r.theory_available ? field(r.theory.slope) : "",
-                    r.theory_available ? field(r.theory.first_break_strength) : "",
-                    field(r.apparent_modulus, "{:.6g}"), r.broken, r.failed ? 1 : 0,
-                    field(r.dt, "{:.5g}"), r.steps, c.wall);
+    csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},"
+        "{:.1f},\n",
+        c.size, c.ratio, c.seed, x, c.scenario.ice.particle_diameter, r.width, r.layers, r.rows,
+        r.particles, r.bonds, field(r.peak_force), field(r.flexural_strength),
+        field(r.flexural_strength / bond0, "{:.5g}"), field(fitted),
+        field(r.flexural_strength - fitted, "{:.5g}"), field(r.first_break_force), field(r.slope),
+        r.theory_available ? field(r.theory.slope) : "",
+        r.theory_available ? field(r.theory.first_break_strength) : "",
+        field(r.apparent_modulus, "{:.6g}"), r.broken, r.failed ? 1 : 0, field(r.dt, "{:.5g}"),
+        r.steps, c.wall);
   }
   return csv;
 }
@@ -213,9 +213,9 @@ Sweep plan_sweep(const SweepOptions& o) {
     throw InputError("", 0, "--seeds", "a seed is given twice: its tests would be the same");
   }
   if (!(o.min_width >= 0.0) || !std::isfinite(o.min_width)) {
-    throw InputError("", 0, "--min-width",
-                     fmt::format("{} is not a width in particle diameters (>= 0; 0: automatic)",
-                                 o.min_width));
+    throw InputError(
+        "", 0, "--min-width",
+        fmt::format("{} is not a width in particle diameters (>= 0; 0: automatic)", o.min_width));
   }
   for (const Override& ov : user) {
     if (ov.key == "run.seed") {
@@ -232,41 +232,42 @@ Sweep plan_sweep(const SweepOptions& o) {
   std::vector<SweepCase>& cases = sweep.cases;
   for (double size : o.sizes) {
     for (double ratio : o.ratios) {
-     for (std::uint64_t seed : o.seeds) {
-      SweepCase c;
-      c.size = size;
-      c.ratio = ratio;
-      c.seed = seed;
-      c.name = fmt::format("L{:.3f}_D{:.4f}", size, ratio);
-      if (o.seeds.size() > 1) c.name += fmt::format("_s{}", seed);
-      std::vector<Override> ov = user;
-      ov.push_back({"ice.thickness", fmt::format("{}", size)});
-      ov.push_back({"ice.width", fmt::format("{}", std::max(size, min_width * ratio * size))});
-      ov.push_back({"ice.particle_diameter", fmt::format("{}", ratio * size)});
-      ov.push_back({"run.seed", fmt::format("{}", seed)});
-      if (jobs > 1) ov.push_back({"run.threads", "1"});  // one core per case, cases in parallel
-      c.scenario = parse_scenario(base_text, base_name, ov);
-      if (c.scenario.kind != ScenarioKind::three_point_bending) {
-        throw InputError(base_name, 0, "kind", "the sweep needs a three_point_bending scenario");
-      }
-      (void)make_bending_test(c.scenario);
-      if (!cases.empty() && std::fabs(c.scenario.bending.span / size -
-                                      cases.front().scenario.bending.span / cases.front().size) >
-                                1e-9 * c.scenario.bending.span / size) {
-        throw InputError(base_name, 0, "bending.span",
-                         "a span given as a length does not scale with the specimen: the cases "
-                         "would not be similar (leave bending.span at its default, 6 x thickness)");
-      }
-      for (const SweepCase& other : cases) {
-        if (other.name == c.name) {
-          throw InputError("", 0, "--ratios",
-                           fmt::format("two cases would be {} (a size and ratio given twice, or "
-                                       "closer than the folder names tell apart)",
-                                       c.name));
+      for (std::uint64_t seed : o.seeds) {
+        SweepCase c;
+        c.size = size;
+        c.ratio = ratio;
+        c.seed = seed;
+        c.name = fmt::format("L{:.3f}_D{:.4f}", size, ratio);
+        if (o.seeds.size() > 1) c.name += fmt::format("_s{}", seed);
+        std::vector<Override> ov = user;
+        ov.push_back({"ice.thickness", fmt::format("{}", size)});
+        ov.push_back({"ice.width", fmt::format("{}", std::max(size, min_width * ratio * size))});
+        ov.push_back({"ice.particle_diameter", fmt::format("{}", ratio * size)});
+        ov.push_back({"run.seed", fmt::format("{}", seed)});
+        if (jobs > 1) ov.push_back({"run.threads", "1"});  // one core per case, cases in parallel
+        c.scenario = parse_scenario(base_text, base_name, ov);
+        if (c.scenario.kind != ScenarioKind::three_point_bending) {
+          throw InputError(base_name, 0, "kind", "the sweep needs a three_point_bending scenario");
         }
+        (void)make_bending_test(c.scenario);
+        if (!cases.empty() && std::fabs(c.scenario.bending.span / size -
+                                        cases.front().scenario.bending.span / cases.front().size) >
+                                  1e-9 * c.scenario.bending.span / size) {
+          throw InputError(
+              base_name, 0, "bending.span",
+              "a span given as a length does not scale with the specimen: the cases "
+              "would not be similar (leave bending.span at its default, 6 x thickness)");
+        }
+        for (const SweepCase& other : cases) {
+          if (other.name == c.name) {
+            throw InputError("", 0, "--ratios",
+                             fmt::format("two cases would be {} (a size and ratio given twice, or "
+                                         "closer than the folder names tell apart)",
+                                         c.name));
+          }
+        }
+        cases.push_back(std::move(c));
       }
-      cases.push_back(std::move(c));
-     }
     }
   }
   sweep.jobs = jobs;
@@ -353,13 +354,12 @@ SweepOutcome run_sweep(Sweep& sweep, const fs::path& out,
   fit.settings = settings_text(base);
   fit.packing = packing_name(base.ice.packing);
   fit.size_dispersion = base.ice.size_dispersion;
-  fit.strength_distribution = scenario_detail::name_of(base.bond.strength_distribution,
-                                                       scenario_detail::strength_distribution_names);
-  fit.strength_shape = base.bond.strength_distribution == StrengthDistribution::weibull
-                           ? *base.bond.weibull_modulus
-                       : base.bond.strength_distribution == StrengthDistribution::normal
-                           ? *base.bond.strength_cv
-                           : 0.0;
+  fit.strength_distribution = scenario_detail::name_of(
+      base.bond.strength_distribution, scenario_detail::strength_distribution_names);
+  fit.strength_shape =
+      base.bond.strength_distribution == StrengthDistribution::weibull  ? *base.bond.weibull_modulus
+      : base.bond.strength_distribution == StrengthDistribution::normal ? *base.bond.strength_cv
+                                                                        : 0.0;
   fit.spread = pooled_spread(x, y);
   fit.seeds = static_cast<int>(o.seeds.size());
   write_text_atomic(out / "sweep.csv", sweep_csv(cases, &fit, bond0));

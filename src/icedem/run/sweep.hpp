@@ -4,11 +4,11 @@
 // sweep.md and sweep.json into a folder (a subfolder per test under cases/).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
-#include <cstdint>
 #include <vector>
 
 #include "icedem/calibration/bending.hpp"

@@ -124,8 +124,7 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   };
   StrengthFit fit;
   if (s.ice.calibration.empty()) {
-    const StrengthFit* builtin =
-        find_builtin_fit(packing, s.ice.size_dispersion, dist, shape);
+    const StrengthFit* builtin = find_builtin_fit(packing, s.ice.size_dispersion, dist, shape);
     if (builtin == nullptr) {
       std::string have;
       for (const StrengthFit& f : builtin_strength_fits()) {
@@ -168,14 +167,14 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   }
   if (fit.strength_distribution != dist ||
       std::fabs(fit.strength_shape - shape) > 1e-9 * std::fabs(shape)) {
-    throw r.error("ice.calibration",
-                  fmt::format("the calibration fit ({}) was made with {}, this sheet has {}: its "
-                              "bond strength would not give ice.flexural_strength; run `icedem "
-                              "calibrate sweep` with this scatter (--set) and give its fit.json "
-                              "as ice.calibration",
-                              fit.source, scatter_words(fit.strength_distribution,
-                                                        fit.strength_shape),
-                              scatter_words(dist, shape)));
+    throw r.error(
+        "ice.calibration",
+        fmt::format("the calibration fit ({}) was made with {}, this sheet has {}: its "
+                    "bond strength would not give ice.flexural_strength; run `icedem "
+                    "calibrate sweep` with this scatter (--set) and give its fit.json "
+                    "as ice.calibration",
+                    fit.source, scatter_words(fit.strength_distribution, fit.strength_shape),
+                    scatter_words(dist, shape)));
   }
   if (fit.size_dispersion != s.ice.size_dispersion) {
     throw r.error("ice.calibration",
