@@ -86,8 +86,9 @@ TEST(Cone, ShaftAboveTheTop) {
   }
   // in the shoulder between the lateral surface and the shaft
   const double a = 60.0 * std::numbers::pi / 180.0;
-  const Vec3 bisector = Vec3{1.0 + std::sin(a), 0.0, std::cos(a)} /
-                        std::sqrt((1.0 + std::sin(a)) * (1.0 + std::sin(a)) + std::cos(a) * std::cos(a));
+  const Vec3 bisector =
+      Vec3{1.0 + std::sin(a), 0.0, std::cos(a)} /
+      std::sqrt((1.0 + std::sin(a)) * (1.0 + std::sin(a)) + std::cos(a) * std::cos(a));
   // the corner is concave from outside: a particle in it touches both faces, each along its
   // normal, at 0.01 sin 75 degrees from each
   WallHit two[2];

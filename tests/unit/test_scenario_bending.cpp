@@ -146,8 +146,8 @@ TEST(FlexuralStrength, TakesTheBuiltInFitOfTheSheetsPackingAndScatter) {
     const StrengthFit* fit = find_builtin_fit(packing, dispersion, dist, shape);
     ASSERT_NE(fit, nullptr) << packing << " " << dist;
     EXPECT_EQ(fit->packing, packing);
-    const std::string ice = fmt::format("packing = \"{}\"\nsize_dispersion = {}\n", packing,
-                                        dispersion);
+    const std::string ice =
+        fmt::format("packing = \"{}\"\nsize_dispersion = {}\n", packing, dispersion);
     const std::string bond =
         shape > 0.0 ? fmt::format("[bond]\nstrength_distribution = \"{}\"\nweibull_modulus = {}\n",
                                   dist, shape)
@@ -233,9 +233,10 @@ TEST(FlexuralStrength, ErrorsNameTheKey) {
   std::string shaft = sheet;
   shaft.insert(shaft.find("velocity = 0.2"), "shaft_height = -0.1\n");
   expect(shaft, "structure.shaft_height", "must not be negative");
-  expect("kind = \"three_point_bending\"\n[ice]\nwidth = 0.1\nthickness = 0.1\n"
-         "particle_diameter = 0.05\n[bending]\norientation_deg = 30\n[bond]\nstrength = 6e5\n",
-         "bending.orientation_deg", "set bending.cut = true");
+  expect(
+      "kind = \"three_point_bending\"\n[ice]\nwidth = 0.1\nthickness = 0.1\n"
+      "particle_diameter = 0.05\n[bending]\norientation_deg = 30\n[bond]\nstrength = 6e5\n",
+      "bending.orientation_deg", "set bending.cut = true");
 }
 
 }  // namespace

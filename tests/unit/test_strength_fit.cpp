@@ -53,8 +53,8 @@ TEST(StrengthFit, OneRatioIsTheMeanThere) {
   EXPECT_NEAR(f.at(1.0), 1.05e5, 1e-9);
   EXPECT_EQ(f.min_ratio, 1.0);
   EXPECT_EQ(f.max_ratio, 1.0);
-  EXPECT_NEAR(f.rms_residual, std::sqrt((0.05 * 0.05 + 0.15 * 0.15 + 0.15 * 0.15 + 0.05 * 0.05) / 4) * 1e5,
-              1e-6);
+  EXPECT_NEAR(f.rms_residual,
+              std::sqrt((0.05 * 0.05 + 0.15 * 0.15 + 0.15 * 0.15 + 0.05 * 0.05) / 4) * 1e5, 1e-6);
   EXPECT_NEAR(f.max_residual, 0.15e5, 1e-6);
   EXPECT_NEAR(f.bond_strength(60.6e3, 1.0), 0.6e6 / 1.05e5 * 60.6e3, 1e-6);
   // and the pooled spread of those tests is their standard deviation
