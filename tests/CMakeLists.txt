@@ -175,9 +175,13 @@ add_output_test(cli.ensemble_report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli
 add_output_test(cli.calibrate "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh
          $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/scenarios/three-point-bending.toml
          ${ICEDEM_PLOT_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/cli-calibrate ${tiny_cone})
-add_output_test(cli.check_hsva_1010
+add_output_test(cli.check_hsva_1010_paper
   "# model: 38844 particles \\(249 columns x 156 rows x 1 layers, 0.03203 m thick\\), 77283 bonds"
-  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml)
+  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010-paper.toml)
+# the faithful sheet (shortened) weighs as solid ice
+add_output_test(cli.check_hsva_1010
+  "fit-random-weibull5.json.*mass model solid: 29.47 kg/m\\^2"
+  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5)
 
 # Slow validation (label "slow", not in the default suite; ctest --preset slow, after a release
 # build): the shortened HSVA test 1010 case runs end to end (about 10 minutes on two cores), and

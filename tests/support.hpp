@@ -10,6 +10,24 @@
 
 namespace icedem::testing {
 
+// A small cone scenario read by the scenario tests: a 0.6 m x 0.4 m sheet of one 32 mm layer
+// against a 0.2 m cone, 0.01 s.
+inline constexpr const char* kSmallConeToml = R"([ice]
+length = 0.6
+width = 0.4
+thickness = "32 mm"
+particle_diameter = 0.032
+[bond]
+strength = "160 kPa"
+[structure]
+kind = "cone"
+waterline_diameter = 0.2
+top_diameter = 0.08
+velocity = 0.2
+[run]
+duration = 0.01
+)";
+
 inline constexpr double kD = 0.032;    // particle diameter [m]
 inline constexpr double kRho = 920.0;  // ice density [kg/m^3]
 

@@ -88,9 +88,8 @@ int bond_strength(const BondOpts& o) {
             fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
                         "with {}",
                         o.packing, o.size_dispersion,
-                        o.weibull_modulus > 0.0
-                            ? fmt::format("Weibull bond strengths of modulus {}", o.weibull_modulus)
-                            : std::string("identical bond strengths")));
+                        scatter_description(o.weibull_modulus > 0.0 ? "weibull" : "constant",
+                                            o.weibull_modulus)));
       }
       fit = *builtin;
     } else {

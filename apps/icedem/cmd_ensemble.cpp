@@ -17,8 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int exit_failed = 3;  // a run stopped on a non-finite state or could not run
-
 struct EnsembleOpts {
   EnsembleOptions ensemble;
   std::string out;

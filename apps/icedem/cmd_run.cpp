@@ -30,7 +30,6 @@ struct RunOpts : ScenarioOptions {
 };
 
 // exit codes besides 0 and exit_bad_input
-constexpr int exit_failed = 3;  // the simulation stopped on a non-finite state
 
 // Analyses the ice-load record of a finished run; a record too short to analyse is reported, not
 // an error of the run.

@@ -50,5 +50,7 @@ std::vector<Override> overrides_of(const ScenarioOptions& o);
 
 // Exit code for bad input (malformed file, unknown key, invalid value).
 inline constexpr int exit_bad_input = 2;
+// a simulation stopped on a non-finite state (or, in an ensemble, a run could not run)
+inline constexpr int exit_failed = 3;
 
 }  // namespace icedem::cli

@@ -91,8 +91,18 @@ assert abs(d["fitted_flexural_strength_Pa"] - fitted) <= 1e-9 * fitted
 want = f["reference_bond_strength_Pa"] / fitted * 60.6e3
 assert abs(d["bond_strength_Pa"] - want) <= 1e-9 * want, (d["bond_strength_Pa"], want)
 assert d["flexural_strength_Pa"] == 60600 and d["diameter_ratio"] == 1
-assert f["source"] == "the built-in fit"
+assert f["source"] == "the built-in fit data/calibration/fit.json"
+assert f["packing"] == "square" and f["strength_distribution"] == "constant"
 PY
+# the built-in fit of the faithful sheet: random packing, size dispersion 0.2, Weibull m = 5
+"$icedem" calibrate bond-strength --flexural-strength "60.6 kPa" --diameter-ratio 1 \
+  --packing random --size-dispersion 0.2 --weibull-modulus 5 > "$work/b3.json" || fail "random"
+grep -q '"source": "the built-in fit data/calibration/fit-random-weibull5.json"' "$work/b3.json" ||
+  fail "the random sheet's fit was not used: $(cat "$work/b3.json")"
+out=$("$icedem" calibrate bond-strength --flexural-strength "60.6 kPa" --diameter-ratio 1 \
+  --packing random 2>&1); rc=$?
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "no fit is built in for random packing" ||
+  fail "a random sheet of equal discs has no built-in fit: $rc $out"
 "$icedem" calibrate bond-strength --flexural-strength 60600 --diameter-ratio 0.5 --fit "$sweep/fit.json" \
   > "$work/b2.json" || fail "bond-strength --fit"
 grep -q "\"source\": \"$sweep/fit.json\"" "$work/b2.json" || fail "the sweep's fit was not used"

@@ -14,27 +14,13 @@
 #include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "icedem/scenario/schema.hpp"
+#include "support.hpp"
 #include "temp_dir.hpp"
 
 namespace icedem {
 namespace {
 
-const std::string base = R"(title = "test"
-[ice]
-length = 0.6
-width = 0.4
-thickness = "32 mm"
-particle_diameter = 0.032
-[bond]
-strength = "160 kPa"
-[structure]
-kind = "cone"
-waterline_diameter = 0.2
-top_diameter = 0.08
-velocity = 0.2
-[run]
-duration = 0.01
-)";
+const std::string base = std::string("title = \"test\"\n") + testing::kSmallConeToml;
 
 // base with the line holding `key = ...` of `section` replaced (or added) by `line`.
 std::string with(const std::string& section, const std::string& line) {

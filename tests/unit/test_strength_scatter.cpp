@@ -175,21 +175,7 @@ TEST(StrengthScatter, PulledBondBreaksAtItsDrawnStrength) {
   EXPECT_EQ(sim->breaks[0].mode, BreakMode::tension);
 }
 
-const std::string base = R"([ice]
-length = 0.6
-width = 0.4
-thickness = "32 mm"
-particle_diameter = 0.032
-[bond]
-strength = "160 kPa"
-[structure]
-kind = "cone"
-waterline_diameter = 0.2
-top_diameter = 0.08
-velocity = 0.2
-[run]
-duration = 0.01
-)";
+const std::string base = testing::kSmallConeToml;
 
 Scenario with_bond(const std::string& lines) {
   std::string text = base;

@@ -231,14 +231,6 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
     sim_.add_structure(
         Structure{name, Rod(along, r), at, Vec3{}, spec.support_contact, {}, {}, 0, {}});
   };
-  // the rods just touch the beam's lowest and highest particle surfaces (0 and h_ without a size
-  // dispersion; with one, a larger sphere reaches beyond its layer's D and would start overlapped)
-  double bottom = 0.0, top = h_;
-  for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
-    bottom = std::min(bottom, ps.x[p].z - ps.r[p]);
-    top = std::max(top, ps.x[p].z + ps.r[p]);
-  }
-  platen_start_ = top + rp;
   if (spec.kinematic) {
     for (std::uint32_t p : mid_) ps.held[p] |= dof::tz;
     for (std::uint32_t p : supports_) ps.held[p] |= dof::tz;  // at rest
@@ -246,6 +238,15 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
       throw std::invalid_argument("the beam has no particle at mid-span or over a support");
     }
   } else {
+    // the rods just touch the beam's lowest and highest particle surfaces (0 and h_ without a
+    // size dispersion; with one, a larger sphere reaches beyond its layer's D and would start
+    // overlapped)
+    double bottom = 0.0, top = h_;
+    for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+      bottom = std::min(bottom, ps.x[p].z - ps.r[p]);
+      top = std::max(top, ps.x[p].z + ps.r[p]);
+    }
+    platen_start_ = top + rp;
     rod("support_left", {-0.5 * spec.span, 0.0, bottom - rs}, rs);
     rod("support_right", {0.5 * spec.span, 0.0, bottom - rs}, rs);
     rod("platen", {0.0, 0.0, platen_start_}, rp);

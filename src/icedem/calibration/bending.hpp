@@ -147,7 +147,7 @@ class BendingTest {
   Simulation sim_;
   SheetInfo info_;
   double h_ = 0.0, b_ = 0.0;   // modelled thickness and width
-  double platen_start_ = 0.0;  // the platen's axis at the start [m]
+  double platen_start_ = 0.0;  // the platen rod's axis at the start [m] (rods only)
   double speed_ = 0.0, period_ = 0.0, t_fail_ = 0.0, interval_ = 0.0, max_deflection_ = 0.0;
   std::uint64_t steps_per_sample_ = 1;
   std::vector<std::uint32_t> mid_, supports_;  // particles of the mid-span and support sections

@@ -207,6 +207,13 @@ StrengthFit read_strength_fit(const std::string& file) {
   return parse_strength_fit(text.str(), file);
 }
 
+std::string scatter_description(std::string_view distribution, double shape) {
+  if (distribution == "weibull")
+    return fmt::format("Weibull bond strengths (modulus {:.4g})", shape);
+  if (distribution == "normal") return fmt::format("normal bond strengths (CV {:.4g})", shape);
+  return "identical bond strengths";
+}
+
 double pooled_spread(const std::vector<double>& x, const std::vector<double>& y) {
   std::vector<std::size_t> order(x.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -48,6 +48,10 @@ StrengthFit read_strength_fit(const std::string& file);
 StrengthFit parse_strength_fit(const std::string& json_text, const std::string& source);
 std::string strength_fit_json(const StrengthFit& fit);
 
+// A bond-strength scatter in words, as fits and their errors name it: "identical bond strengths",
+// "Weibull bond strengths (modulus 5)", "normal bond strengths (CV 0.2)".
+std::string scatter_description(std::string_view distribution, double shape);
+
 // Pooled standard deviation of y within groups of equal x (x equal to 1e-9 relative) [Pa]; 0
 // when no group has two points.
 double pooled_spread(const std::vector<double>& x, const std::vector<double>& y);

@@ -169,4 +169,28 @@ BreakRecord read_break_record(const std::string& breaks_csv) {
   return out;
 }
 
+std::vector<std::vector<double>> read_csv_columns(const std::string& csv,
+                                                  const std::vector<std::string>& names) {
+  std::vector<std::vector<double>> out(names.size());
+  std::ifstream in(csv);
+  if (!in) return out;
+  std::string header;
+  std::getline(in, header);
+  const auto columns = split(header);
+  std::vector<std::size_t> at;
+  for (const std::string& name : names) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end()) {
+      throw InputError(csv, 1, "", fmt::format("no column '{}' in the header", name));
+    }
+    at.push_back(static_cast<std::size_t>(it - columns.begin()));
+  }
+  for_each_row(in, csv, columns.size(), [&](const auto& cells, int line) {
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      out[k].push_back(cells[at[k]].empty() ? NAN : to_double(cells[at[k]], csv, line));
+    }
+  });
+  return out;
+}
+
 }  // namespace icedem

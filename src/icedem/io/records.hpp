@@ -71,4 +71,11 @@ struct BreakRecord {
 // Reads breaks.csv; an empty file is a record without breaks.
 BreakRecord read_break_record(const std::string& breaks_csv);
 
+// The named columns of a CSV file written by icedem (peaks.csv, breaking.csv, ...): one vector
+// per name, in the order given, an empty cell read as NaN. A missing file reads as no rows.
+// Throws InputError naming the file and line for a missing column or a value that is not a
+// number.
+std::vector<std::vector<double>> read_csv_columns(const std::string& csv,
+                                                  const std::vector<std::string>& names);
+
 }  // namespace icedem

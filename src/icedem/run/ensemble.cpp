@@ -20,7 +20,7 @@
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
-#include "icedem/math/fnv.hpp"
+#include "icedem/io/records.hpp"
 #include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/model.hpp"
 #include "icedem/version.hpp"
@@ -33,10 +33,6 @@ namespace {
 
 const std::set<std::string> ensemble_files{"ensemble.json", "ensemble.csv", "runs.csv",
                                            "pooled-peaks.csv", "report"};
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 std::string joined(const std::vector<std::string>& parts, const char* sep) {
   std::string out;
@@ -60,13 +56,7 @@ std::uint64_t plan_hash(const std::string& file, const std::vector<Override>& ov
   ov.push_back({"run.seed", "0"});
   Scenario s = load_scenario(file, ov);
   s.file.clear();  // the same file however its path is spelt
-  s.source.clear();
-  s.run.duration = 1.0;  // what a resume of a run may change
-  s.run.threads = 0;
-  s.output.progress_interval = 1.0;
-  Fnv1a h;
-  h.text(resolved_toml(s, ""));
-  return h.h;
+  return scenario_hash(std::move(s));
 }
 
 nlohmann::json read_json_file(const fs::path& p) {
@@ -143,52 +133,6 @@ nlohmann::json distribution_json(const std::vector<double>& v, int bins = 20) {
     j["histogram"] = {{"edges", edges}, {"counts", counts}};
   }
   return j;
-}
-
-// The breaking lengths of a run's breaking.csv (its last column; events without one left out).
-std::vector<double> read_breaking_lengths(const fs::path& p) {
-  std::vector<double> out;
-  std::ifstream in(p);
-  if (!in) return out;
-  std::string line;
-  std::getline(in, line);
-  for (int n = 2; std::getline(in, line); ++n) {
-    const std::size_t comma = line.rfind(',');
-    if (line.empty() || comma == std::string::npos || comma + 1 == line.size()) continue;
-    try {
-      out.push_back(std::stod(line.substr(comma + 1)));
-    } catch (const std::exception&) {
-      throw InputError(p.string(), n, "", "not a breaking.csv row of icedem");
-    }
-  }
-  return out;
-}
-
-struct PeakRow {
-  double time, force, interval;
-};
-
-// A run's peaks.csv: time_s,force_N,interval_s (the first interval empty).
-std::vector<PeakRow> read_peaks(const fs::path& p) {
-  std::vector<PeakRow> out;
-  std::ifstream in(p);
-  if (!in) return out;
-  std::string line;
-  std::getline(in, line);
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    std::stringstream cells(line);
-    std::string t, f, dt;
-    std::getline(cells, t, ',');
-    std::getline(cells, f, ',');
-    std::getline(cells, dt, ',');
-    try {
-      out.push_back({std::stod(t), std::stod(f), dt.empty() ? NAN : std::stod(dt)});
-    } catch (const std::exception&) {
-      throw InputError(p.string(), n, "", "not a peaks.csv row of icedem");
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -388,7 +332,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
     }
   }
   std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0}, stopped{0}, interrupted{0};
+  std::atomic<int> done{0}, stopped{0};
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
   const auto report = [&](const EnsembleRun& r, bool started, const RunProgress* step) {
@@ -433,7 +377,6 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
           r.stats = read_run_statistics(dir);
         } else if (outcome.status == RunStatus::interrupted) {
           r.state = EnsembleRunState::interrupted;
-          ++interrupted;
         } else {
           r.state = EnsembleRunState::failed;
         }
@@ -460,7 +403,8 @@ void write_ensemble_statistics(Ensemble& e) {
   j["icedem_version"] = icedem::version;
   std::size_t completed = 0, unfinished = 0;
   for (EnsembleRun& r : e.runs) {
-    r.state = state_of(e.out / r.name, r.message);
+    // a run that failed to start or resume left no summary: its failure stands
+    if (r.state != EnsembleRunState::failed) r.state = state_of(e.out / r.name, r.message);
     completed += r.state == EnsembleRunState::completed ? 1 : 0;
     unfinished += r.state == EnsembleRunState::pending || r.state == EnsembleRunState::interrupted;
   }
@@ -489,14 +433,22 @@ void write_ensemble_statistics(Ensemble& e) {
     runs_csv += fmt::format("{},{},{}", r.seed, r.name, state_name(r.state));
     if (r.state == EnsembleRunState::completed) {
       r.stats = read_run_statistics(dir);
-      for (const PeakRow& p : read_peaks(dir / "peaks.csv")) {
-        pooled_csv += fmt::format(
-            "{},{:.6f},{:.7g},{}\n", r.seed, p.time, p.force,
-            std::isfinite(p.interval) ? fmt::format("{:.6f}", p.interval) : std::string());
-        forces.push_back(p.force);
-        if (std::isfinite(p.interval)) intervals.push_back(p.interval);
+      const auto peaks =
+          read_csv_columns((dir / "peaks.csv").string(), {"time_s", "force_N", "interval_s"});
+      for (std::size_t k = 0; k < peaks[0].size(); ++k) {
+        const double interval = peaks[2][k];
+        pooled_csv +=
+            fmt::format("{},{:.6f},{:.7g},{}\n", r.seed, peaks[0][k], peaks[1][k],
+                        std::isfinite(interval) ? fmt::format("{:.6f}", interval) : std::string());
+        forces.push_back(peaks[1][k]);
+        if (std::isfinite(interval)) intervals.push_back(interval);
       }
-      for (double l : read_breaking_lengths(dir / "breaking.csv")) lengths.push_back(l);
+      // events without a breaking length (nothing in front of the structure) are left out
+      const auto breaking =
+          read_csv_columns((dir / "breaking.csv").string(), {"breaking_length_m"});
+      for (double l : breaking.front()) {
+        if (std::isfinite(l)) lengths.push_back(l);
+      }
       if (first_analysis.is_null() && fs::exists(dir / "analysis.json")) {
         first_analysis = read_json_file(dir / "analysis.json");
         j["example_run"] = r.name;

@@ -22,10 +22,6 @@ namespace icedem {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// FNV-1a of the resolved scenario without the values a resume may change (duration, threads,
-// progress interval) and without its provenance.
 std::uint64_t scenario_hash(Scenario s) {
   s.run.duration = 1.0;
   s.run.threads = 0;
@@ -37,12 +33,14 @@ std::uint64_t scenario_hash(Scenario s) {
   return h.h;
 }
 
-std::uint64_t steps_per(double interval, double dt) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+namespace {
+
+std::uint64_t steps_per(double interval, double dt) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
 }
 
 }  // namespace

@@ -49,6 +49,11 @@ struct RunProgress {
 };
 std::string progress_line(const RunProgress& p);
 std::string duration_text(double seconds);  // "42 s", "3 min 05 s", "2 h 10 min"
+double seconds_since(std::chrono::steady_clock::time_point t);  // wall-clock seconds
+
+// FNV-1a of the resolved scenario without the values a resume may change (duration, threads,
+// progress interval) and without its provenance: the fingerprint a resume is checked against.
+std::uint64_t scenario_hash(Scenario s);
 
 // The ice load over one output interval of forces.csv: the sum of the load of every step in it
 // (the impulse / dt) and its largest value. The row that closes the interval gets the mean,

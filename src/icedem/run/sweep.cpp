@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "icedem/analysis/statistics.hpp"
 #include "icedem/io/atomic_file.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/io/output_folder.hpp"
@@ -48,18 +49,6 @@ std::string field(double v, const char* spec = "{:.7g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string();
 }
 
-std::string scatter_text(const Scenario& s) {
-  switch (s.bond.strength_distribution) {
-    case StrengthDistribution::weibull:
-      return fmt::format("Weibull bond strengths (modulus {:.4g})", *s.bond.weibull_modulus);
-    case StrengthDistribution::normal:
-      return fmt::format("normal bond strengths (CV {:.4g})", *s.bond.strength_cv);
-    case StrengthDistribution::constant:
-      break;
-  }
-  return "identical bond strengths";
-}
-
 std::string settings_text(const Scenario& s) {
   return fmt::format(
       "{} packing{}, {}, bond Kn = {:.4g} N/m, Ks = {:.4g} N/m, contact Kn = {:.4g} N/m, friction "
@@ -67,7 +56,10 @@ std::string settings_text(const Scenario& s) {
       packing_name(s.ice.packing),
       s.ice.size_dispersion > 0.0 ? fmt::format(" (size dispersion {:.3g})", s.ice.size_dispersion)
                                   : "",
-      scatter_text(s), s.bond.normal_stiffness, s.bond.shear_stiffness, s.contact.normal_stiffness,
+      scatter_description(scenario_detail::name_of(s.bond.strength_distribution,
+                                                   scenario_detail::strength_distribution_names),
+                          s.bond.strength_shape()),
+      s.bond.normal_stiffness, s.bond.shear_stiffness, s.contact.normal_stiffness,
       s.contact.friction, s.bending.span / s.ice.thickness, s.bending.quasi_static_periods,
       s.bending.kinematic ? ", loaded through its particles" : "");
 }
@@ -108,13 +100,10 @@ std::string sweep_table(const std::vector<SweepCase>& cases, const StrengthFit& 
       if (c.ratio == ratio && c.result.failed) v.push_back(c.result.flexural_strength / bond0);
     }
     if (v.empty()) continue;
-    double mean = 0.0, ss = 0.0;
-    for (double e : v) mean += e;
-    mean /= static_cast<double>(v.size());
-    for (double e : v) ss += (e - mean) * (e - mean);
-    const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-    md << fmt::format("| {:.3f} | {} | {:.4f} | {:.4f} | {:.1f} % |\n", ratio, v.size(), mean, sd,
-                      100.0 * sd / mean);
+    const SampleSummary st = summarize_sample(v);
+    const double sd = v.size() > 1 ? st.std_dev : 0.0;
+    md << fmt::format("| {:.3f} | {} | {:.4f} | {:.4f} | {:.1f} % |\n", ratio, v.size(), st.mean,
+                      sd, 100.0 * sd / st.mean);
   }
   const double scale = bond0 / paper_bond;  // Eq. 4 is linear in the bond strength
   md << fmt::format(
@@ -356,10 +345,7 @@ SweepOutcome run_sweep(Sweep& sweep, const fs::path& out,
   fit.size_dispersion = base.ice.size_dispersion;
   fit.strength_distribution = scenario_detail::name_of(
       base.bond.strength_distribution, scenario_detail::strength_distribution_names);
-  fit.strength_shape =
-      base.bond.strength_distribution == StrengthDistribution::weibull  ? *base.bond.weibull_modulus
-      : base.bond.strength_distribution == StrengthDistribution::normal ? *base.bond.strength_cv
-                                                                        : 0.0;
+  fit.strength_shape = base.bond.strength_shape();
   fit.spread = pooled_spread(x, y);
   fit.seeds = static_cast<int>(o.seeds.size());
   write_text_atomic(out / "sweep.csv", sweep_csv(cases, &fit, bond0));

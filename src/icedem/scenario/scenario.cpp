@@ -112,16 +112,7 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   // the scatter its bending tests had, as weaker bonds among them make a sheet fail earlier
   const std::string packing = name_of(s.ice.packing, packing_names);
   const std::string dist = name_of(s.bond.strength_distribution, strength_distribution_names);
-  const double shape = s.bond.strength_distribution == StrengthDistribution::weibull
-                           ? s.bond.weibull_modulus.value_or(0.0)
-                       : s.bond.strength_distribution == StrengthDistribution::normal
-                           ? s.bond.strength_cv.value_or(0.0)
-                           : 0.0;
-  const auto scatter_words = [](const std::string& n, double v) {
-    return n == "constant" ? std::string("identical bond strengths")
-                           : fmt::format("{} bond strengths of {} {:.4g}", n,
-                                         n == "weibull" ? "modulus" : "CV", v);
-  };
+  const double shape = s.bond.strength_shape();
   StrengthFit fit;
   if (s.ice.calibration.empty()) {
     const StrengthFit* builtin = find_builtin_fit(packing, s.ice.size_dispersion, dist, shape);
@@ -130,14 +121,15 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
       for (const StrengthFit& f : builtin_strength_fits()) {
         have += fmt::format("{}{} packing, size dispersion {:g}, {}", have.empty() ? "" : "; ",
                             f.packing, f.size_dispersion,
-                            scatter_words(f.strength_distribution, f.strength_shape));
+                            scatter_description(f.strength_distribution, f.strength_shape));
       }
-      throw r.error("ice.flexural_strength",
-                    fmt::format("no calibration fit is built in for {} packing, size dispersion "
-                                "{:g}, {} (built in: {}): run `icedem calibrate sweep` with "
-                                "these settings (--set) and give its fit.json as "
-                                "ice.calibration",
-                                packing, s.ice.size_dispersion, scatter_words(dist, shape), have));
+      throw r.error(
+          "ice.flexural_strength",
+          fmt::format("no calibration fit is built in for {} packing, size dispersion "
+                      "{:g}, {} (built in: {}): run `icedem calibrate sweep` with "
+                      "these settings (--set) and give its fit.json as "
+                      "ice.calibration",
+                      packing, s.ice.size_dispersion, scatter_description(dist, shape), have));
     }
     fit = *builtin;
   } else {
@@ -173,8 +165,8 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
                     "bond strength would not give ice.flexural_strength; run `icedem "
                     "calibrate sweep` with this scatter (--set) and give its fit.json "
                     "as ice.calibration",
-                    fit.source, scatter_words(fit.strength_distribution, fit.strength_shape),
-                    scatter_words(dist, shape)));
+                    fit.source, scatter_description(fit.strength_distribution, fit.strength_shape),
+                    scatter_description(dist, shape)));
   }
   if (fit.size_dispersion != s.ice.size_dispersion) {
     throw r.error("ice.calibration",

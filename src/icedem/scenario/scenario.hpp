@@ -78,6 +78,13 @@ struct BondScenario {
   double damping_ratio{};                 // bond dashpot [-]
   double gap_tolerance{};                 // pairs closer than this are bonded [m]
   std::optional<BondDerivation> derived;  // set when the strength came from ice.flexural_strength
+
+  // the distribution's shape parameter: the Weibull modulus, the normal CV, 0 for constant
+  [[nodiscard]] double strength_shape() const {
+    return strength_distribution == StrengthDistribution::weibull  ? weibull_modulus.value_or(0.0)
+           : strength_distribution == StrengthDistribution::normal ? strength_cv.value_or(0.0)
+                                                                   : 0.0;
+  }
 };
 
 struct ContactScenario {
