@@ -131,6 +131,21 @@ assert e["completed_runs"] == 0 and e["statistics"]["max_force_N"]["n"] == 0, e[
 assert [r["state"] for r in e["run_states"]] == ["failed", "failed"]
 assert "message" in e["run_states"][0]
 PY
+# a run that cannot start on resume (its folder holds a foreign file) stays failed: exit code 3
+"$icedem" ensemble "$scenario" --runs 2 --out "$work/foreign" --duration 0.01 --quiet \
+  --set bond.strength_distribution=weibull --set bond.weibull_modulus=5 > /dev/null || fail "foreign"
+rm -rf "$work/foreign/run-002"
+mkdir "$work/foreign/run-002"
+touch "$work/foreign/run-002/mine.txt"
+out=$("$icedem" ensemble --resume --out "$work/foreign" --quiet 2>&1 > /dev/null)
+rc=$?
+[ "$rc" -eq 3 ] || fail "a run that could not start: exit code $rc, expected 3 ($out)"
+python3 - "$work/foreign/ensemble.json" <<'PY' || fail "the failure is not in ensemble.json"
+import json, sys
+e = json.load(open(sys.argv[1]))
+assert [r["state"] for r in e["run_states"]] == ["completed", "failed"], e["run_states"]
+assert "mine.txt" in e["run_states"][1]["message"], e["run_states"][1]
+PY
 # --seeds names the runs; --force replaces an ensemble
 "$icedem" ensemble "$scenario" --seeds 7,2 --out "$work/a" --force "${opts[@]}" --quiet > /dev/null ||
   fail "--seeds with --force"
