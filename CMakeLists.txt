@@ -12,6 +12,18 @@ option(ICEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(ICEDEM_BUILD_TESTS "Build the test suite" ON)
 option(ICEDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(ICEDEM_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
+# the Python module (python/): not in sanitizer builds (an interpreter cannot load their runtime)
+if(ICEDEM_SANITIZE)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(ICEDEM_PYTHON "Build the Python module (import icedem)" ${python_default})
+# Debian's packages (numpy, matplotlib, pytest) are installed for the system interpreter: it is
+# preferred to a python3 that comes first in PATH (pyenv, a virtual environment)
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module")
+endif()
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -104,6 +116,9 @@ add_library(icedem_core STATIC
   src/icedem/run/report.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+if(ICEDEM_PYTHON)
+  set_target_properties(icedem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into _core
+endif()
 if(ICEDEM_NATIVE)
   target_compile_options(icedem_core PUBLIC -march=native)
 endif()
@@ -126,6 +141,9 @@ add_executable(icedem
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
 
+if(ICEDEM_PYTHON)
+  add_subdirectory(python)
+endif()
 if(ICEDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -221,3 +221,15 @@ add_test(NAME validation.calibration_sweep
                  ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_sweep.py
                  ${PROJECT_SOURCE_DIR}/data/calibration/fit.json)
 set_tests_properties(validation.calibration_sweep PROPERTIES LABELS slow TIMEOUT 5400)
+
+# the Python module (python/): its pytest suites, one CTest test per file, with the package of
+# this build first on the path and the command-line program to compare with
+if(ICEDEM_PYTHON)
+  foreach(suite scenario simulation runs)
+    add_test(NAME python.${suite}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${PROJECT_SOURCE_DIR}/python/tests/test_${suite}.py)
+    set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ICEDEM_EXE=$<TARGET_FILE:icedem>;ICEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
+  endforeach()
+endif()

@@ -10,6 +10,7 @@ cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
+bash tools/install-python.sh build/release  # import icedem (docs/python.md)
 # shellcheck source=tools/hsva-short.sh
 source tools/hsva-short.sh
 out=hsva-1010-short-out

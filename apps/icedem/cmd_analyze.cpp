@@ -16,47 +16,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A TOML basic string holding s.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    out.push_back(c);
-  }
-  return out + "\"";
-}
-
 struct AnalyzeOpts {
   std::string dir, reference;
   std::vector<std::string> sets;
 };
 
 int analyze_run(const AnalyzeOpts& o) {
-  const fs::path resolved = fs::path(o.dir) / "scenario.resolved.toml";
-  if (!fs::exists(resolved)) {
-    throw InputError("", 0, "DIR",
-                     fmt::format("'{}' holds no run (no {})", o.dir, resolved.filename().string()));
-  }
-  std::vector<Override> overrides;
-  for (const std::string& text : o.sets) {
-    Override ov = parse_override(text);
-    if (ov.key.rfind("analysis.", 0) != 0) {
-      throw InputError("--set " + text, 0, ov.key,
-                       "icedem analyze changes only analysis.* keys (the run is done)");
-    }
-    overrides.push_back(std::move(ov));
-  }
-  if (!o.reference.empty()) {
-    overrides.push_back(
-        {"analysis.reference", toml_string(fs::absolute(o.reference).lexically_normal().string())});
-  }
-  const Scenario s = load_scenario(resolved.string(), overrides);
-  if (s.kind != ScenarioKind::ice_structure) {
-    throw InputError("", 0, "DIR",
-                     fmt::format("'{}' holds a three-point bending test (its results are in "
-                                 "bending.json); icedem analyze reads ice-load records",
-                                 o.dir));
-  }
+  const Scenario s = folder_analysis_scenario(o.dir, parse_overrides(o.sets), o.reference);
   const LoadAnalysis a = analyze_run_folder(o.dir, s);
   std::cout << fmt::format(
       "{}: max {:.1f} N, {} peaks, mean peak {:.1f} N, median interval {:.3g} s, PSD maximum "

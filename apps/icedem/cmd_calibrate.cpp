@@ -72,59 +72,14 @@ struct BondOpts {
 };
 
 int bond_strength(const BondOpts& o) {
-  const double sigma_f = parse_stress_option("--flexural-strength", o.flexural);
-  if (!(o.ratio > 0.0) || !std::isfinite(o.ratio)) {
-    throw InputError("", 0, "--diameter-ratio", "must be a positive number D/h");
-  }
-  StrengthFit fit;
-  try {
-    if (o.fit.empty()) {
-      const StrengthFit* builtin =
-          find_builtin_fit(o.packing, o.size_dispersion,
-                           o.weibull_modulus > 0.0 ? "weibull" : "constant", o.weibull_modulus);
-      if (builtin == nullptr) {
-        throw InputError(
-            "", 0, "--packing",
-            fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
-                        "with {}",
-                        o.packing, o.size_dispersion,
-                        scatter_description(o.weibull_modulus > 0.0 ? "weibull" : "constant",
-                                            o.weibull_modulus)));
-      }
-      fit = *builtin;
-    } else {
-      fit = read_strength_fit(o.fit);
-    }
-  } catch (const std::runtime_error& e) {
-    throw InputError("", 0, "--fit", e.what());
-  }
-  if (o.ratio < fit.min_ratio * (1.0 - 1e-9) || o.ratio > fit.max_ratio * (1.0 + 1e-9)) {
-    throw InputError("", 0, "--diameter-ratio",
-                     fmt::format("{} is outside the range of the fit's bending tests, {:.4g} to "
-                                 "{:.4g}",
-                                 o.ratio, fit.min_ratio, fit.max_ratio));
-  }
-  nlohmann::ordered_json j;
-  j["bond_strength_Pa"] = fit.bond_strength(sigma_f, o.ratio);
-  j["flexural_strength_Pa"] = sigma_f;
-  j["diameter_ratio"] = o.ratio;
-  j["fitted_flexural_strength_Pa"] = fit.at(o.ratio);
-  j["rule"] = "bond strength = reference bond strength / fitted sigma_f(D/h) x ice sigma_f (Eq. 6)";
-  j["fit"] = {{"packing", fit.packing},
-              {"size_dispersion", fit.size_dispersion},
-              {"strength_distribution", fit.strength_distribution},
-              {"strength_shape", fit.strength_shape},
-              {"a_Pa", fit.a},
-              {"b", fit.b},
-              {"c_Pa", fit.c},
-              {"reference_bond_strength_Pa", fit.reference_bond_strength},
-              {"min_diameter_ratio", fit.min_ratio},
-              {"max_diameter_ratio", fit.max_ratio},
-              {"rms_residual_Pa", fit.rms_residual},
-              {"spread_Pa", fit.spread},
-              {"settings", fit.settings},
-              {"source", fit.source}};
-  std::cout << j.dump(2) << "\n";
+  BondStrengthQuery q;
+  q.flexural_strength = parse_stress_option("--flexural-strength", o.flexural);
+  q.diameter_ratio = o.ratio;
+  q.fit_file = o.fit;
+  q.packing = o.packing;
+  q.size_dispersion = o.size_dispersion;
+  q.weibull_modulus = o.weibull_modulus;
+  std::cout << bond_strength_answer(q).dump(2) << "\n";
   return 0;
 }
 

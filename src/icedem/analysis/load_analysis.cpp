@@ -410,4 +410,47 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
   write_text_atomic(out / "summary.json", summary.dump(2) + "\n");
 }
 
+namespace {
+
+// A TOML basic string holding s.
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out.push_back('\\');
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+Scenario folder_analysis_scenario(const std::string& dir, const std::vector<Override>& overrides,
+                                  const std::string& reference, const std::string& dir_key) {
+  const std::filesystem::path resolved = std::filesystem::path(dir) / "scenario.resolved.toml";
+  if (!std::filesystem::exists(resolved)) {
+    throw InputError("", 0, dir_key,
+                     fmt::format("'{}' holds no run (no {})", dir, resolved.filename().string()));
+  }
+  std::vector<Override> all;
+  for (const Override& ov : overrides) {
+    if (ov.key.rfind("analysis.", 0) != 0) {
+      throw InputError("--set " + ov.key + "=" + ov.value, 0, ov.key,
+                       "icedem analyze changes only analysis.* keys (the run is done)");
+    }
+    all.push_back(ov);
+  }
+  if (!reference.empty()) {
+    all.push_back({"analysis.reference",
+                   toml_string(std::filesystem::absolute(reference).lexically_normal().string())});
+  }
+  Scenario s = load_scenario(resolved.string(), all);
+  if (s.kind != ScenarioKind::ice_structure) {
+    throw InputError("", 0, dir_key,
+                     fmt::format("'{}' holds a three-point bending test (its results are in "
+                                 "bending.json); icedem analyze reads ice-load records",
+                                 dir));
+  }
+  return s;
+}
+
 }  // namespace icedem

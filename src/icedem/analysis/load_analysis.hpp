@@ -85,4 +85,11 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
 // Throws InputError for a record that is missing, malformed or too short to analyse.
 LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& scenario);
 
+// The scenario a run folder's record is analysed again with (`icedem analyze`): its
+// scenario.resolved.toml with `overrides` (analysis.* keys only: the run is done) and, when
+// `reference` is not empty, that measured record's figures (analysis.reference). Throws
+// InputError, naming `dir_key` for a folder that holds no run or a bending test's results.
+Scenario folder_analysis_scenario(const std::string& dir, const std::vector<Override>& overrides,
+                                  const std::string& reference, const std::string& dir_key = "DIR");
+
 }  // namespace icedem

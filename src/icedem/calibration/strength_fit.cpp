@@ -1,6 +1,7 @@
 #include "icedem/calibration/strength_fit.hpp"
 
 #include "icedem/calibration/builtin_fit.hpp"
+#include "icedem/io/input_error.hpp"
 
 #include <fmt/format.h>
 
@@ -259,6 +260,60 @@ const StrengthFit* find_builtin_fit(std::string_view packing, double size_disper
     }
   }
   return nullptr;
+}
+
+nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {
+  if (!(q.diameter_ratio > 0.0) || !std::isfinite(q.diameter_ratio)) {
+    throw InputError("", 0, q.ratio_key, "must be a positive number D/h");
+  }
+  const std::string distribution = q.weibull_modulus > 0.0 ? "weibull" : "constant";
+  StrengthFit fit;
+  if (q.fit_file.empty()) {
+    const StrengthFit* builtin =
+        find_builtin_fit(q.packing, q.size_dispersion, distribution, q.weibull_modulus);
+    if (builtin == nullptr) {
+      throw InputError("", 0, q.packing_key,
+                       fmt::format("no fit is built in for {} packing, size dispersion {:g}, "
+                                   "with {}",
+                                   q.packing, q.size_dispersion,
+                                   scatter_description(distribution, q.weibull_modulus)));
+    }
+    fit = *builtin;
+  } else {
+    try {
+      fit = read_strength_fit(q.fit_file);
+    } catch (const std::runtime_error& e) {
+      throw InputError("", 0, q.fit_key, e.what());
+    }
+  }
+  if (q.diameter_ratio < fit.min_ratio * (1.0 - 1e-9) ||
+      q.diameter_ratio > fit.max_ratio * (1.0 + 1e-9)) {
+    throw InputError("", 0, q.ratio_key,
+                     fmt::format("{} is outside the range of the fit's bending tests, {:.4g} to "
+                                 "{:.4g}",
+                                 q.diameter_ratio, fit.min_ratio, fit.max_ratio));
+  }
+  nlohmann::ordered_json j;
+  j["bond_strength_Pa"] = fit.bond_strength(q.flexural_strength, q.diameter_ratio);
+  j["flexural_strength_Pa"] = q.flexural_strength;
+  j["diameter_ratio"] = q.diameter_ratio;
+  j["fitted_flexural_strength_Pa"] = fit.at(q.diameter_ratio);
+  j["rule"] = "bond strength = reference bond strength / fitted sigma_f(D/h) x ice sigma_f (Eq. 6)";
+  j["fit"] = {{"packing", fit.packing},
+              {"size_dispersion", fit.size_dispersion},
+              {"strength_distribution", fit.strength_distribution},
+              {"strength_shape", fit.strength_shape},
+              {"a_Pa", fit.a},
+              {"b", fit.b},
+              {"c_Pa", fit.c},
+              {"reference_bond_strength_Pa", fit.reference_bond_strength},
+              {"min_diameter_ratio", fit.min_ratio},
+              {"max_diameter_ratio", fit.max_ratio},
+              {"rms_residual_Pa", fit.rms_residual},
+              {"spread_Pa", fit.spread},
+              {"settings", fit.settings},
+              {"source", fit.source}};
+  return j;
 }
 
 }  // namespace icedem

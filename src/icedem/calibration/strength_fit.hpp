@@ -3,6 +3,7 @@
 // of its Eq. 6: sigma_b = sigma_b0 / sigma_f(D_bar) x sigma_f(ice).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,5 +67,24 @@ const StrengthFit& builtin_strength_fit();
 // with shape 0, "weibull" with its modulus, "normal" with its CV), or nullptr.
 const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
                                     std::string_view distribution, double shape);
+
+// The bond strength for an ice flexural strength (`icedem calibrate bond-strength`, the Python
+// module's bond_strength): Eq. 6 with a fit.json or with the built-in fit for the packing, size
+// dispersion and bond-strength scatter.
+struct BondStrengthQuery {
+  double flexural_strength = 0.0;  // sigma_f of the ice [Pa]
+  double diameter_ratio = 0.0;     // D/h [-]
+  std::string fit_file;            // a sweep's fit.json; "": the built-in fit of the settings below
+  std::string packing = "square";
+  double size_dispersion = 0.0;
+  double weibull_modulus = 0.0;  // 0: identical bonds
+  // how the inputs are named in errors (the command line's options unless a caller says else)
+  std::string ratio_key = "--diameter-ratio", packing_key = "--packing", fit_key = "--fit";
+};
+
+// The answer as JSON: bond_strength_Pa, the inputs, the fitted sigma_f at the ratio, the rule and
+// the fit used. Throws InputError (naming the query's keys) for a ratio outside the fit's tests,
+// settings without a built-in fit, or a fit file that cannot be read.
+nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q);
 
 }  // namespace icedem

@@ -1,0 +1,241 @@
+"""icedem: discrete element simulation of level ice acting on offshore structures, from Python.
+
+The step loop is the C++ library's (icedem._core); this package reads scenarios with the command
+line's validation, steps simulations whose state it shows as numpy arrays, and runs, analyses and
+reports into folders exactly as ``icedem run``, ``icedem analyze`` and ``icedem report`` do. All
+quantities are SI units. See docs/python.md.
+
+    import icedem
+    sc = icedem.scenario("scenarios/small-cone.toml", {"ice.packing": "random"})
+    sim = icedem.Simulation(sc)
+    sim.run(0.5)
+    print(sim.time, sim.positions.shape, sim.structures[0]["ice_load"])
+    result = icedem.run(sc, "small-cone-out", force=True)
+    print(result["analysis"]["max_force_N"])
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from typing import Any, Callable, Mapping, Optional, Union
+
+from . import _core
+from ._core import InputError
+
+__version__: str = _core.__version__
+__all__ = ["InputError", "Scenario", "Simulation", "scenario", "run", "resume", "analyze",
+           "report", "bending_test", "bond_strength", "calibrate_sweep", "__version__"]
+
+Scenario = _core.Scenario
+PathLike = Union[str, "os.PathLike[str]"]
+Progress = Optional[Callable[[dict], Any]]
+
+InputError.__doc__ = """Bad input: a scenario, an override or an argument that cannot be used.
+
+Its text is the command line's (file, line and key first); the attributes ``file``, ``line`` and
+``key`` hold them (None where not known)."""
+
+
+def _bad_input(key: str, what: str) -> InputError:
+    """An InputError of this package's own checks, with the library's attributes."""
+    err = InputError(f"key '{key}': {what}")
+    err.file, err.line, err.key = None, None, key
+    return err
+
+
+def _toml_value(value: Any, key: str) -> str:
+    """A Python value as a TOML value (the text of a --set override)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # a JSON string is a TOML basic string
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v, key) for v in value) + "]"
+    raise _bad_input(key, f"cannot be given as {type(value).__name__} (use a number, a string, "
+                          "a bool or a list of them)")
+
+
+def _overrides(overrides: Optional[Mapping[str, Any]]) -> list[tuple[str, str]]:
+    """{"ice.packing": "random"} as the library's (key, TOML value) overrides."""
+    if overrides is None:
+        return []
+    if not isinstance(overrides, Mapping):
+        raise _bad_input("overrides", "expected a dict of 'section.key': value")
+    return [(str(k), _toml_value(v, str(k))) for k, v in overrides.items()]
+
+
+def _nested(d: Mapping[str, Any]) -> dict:
+    """A scenario dict with dotted keys ("ice.thickness") opened into tables."""
+    out: dict = {}
+    for key, value in d.items():
+        parts = str(key).split(".")
+        table = out
+        for p in parts[:-1]:
+            table = table.setdefault(p, {})
+        if isinstance(value, Mapping):
+            table.setdefault(parts[-1], {}).update(_nested(value))
+        else:
+            table[parts[-1]] = value
+    return out
+
+
+def _dict_to_toml(d: Mapping[str, Any], prefix: str = "") -> str:
+    """A (nested) scenario dict as a TOML document: values first, then each table."""
+    lines = []
+    tables = []
+    for key, value in d.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            tables.append((name, value))
+        else:
+            lines.append(f"{key} = {_toml_value(value, name)}")
+    text = "\n".join(lines) + ("\n" if lines else "")
+    for name, table in tables:
+        text += f"\n[{name}]\n" + _dict_to_toml(table, name + ".")
+    return text
+
+
+def scenario(source: Union[PathLike, Mapping[str, Any], Scenario],
+             overrides: Optional[Mapping[str, Any]] = None) -> Scenario:
+    """A validated scenario from a TOML file or a dict, with overrides.
+
+    ``source`` is a file name, a dict of the file's tables (``{"ice": {"thickness": 0.03}}`` or
+    ``{"ice.thickness": 0.03}``), or a Scenario (returned as it is when there are no overrides).
+    ``overrides`` maps keys to values as ``--set`` does: ``{"ice.packing": "random",
+    "run.duration": 2.0}``; a value may also be a string with a unit (``"32 mm"``).
+    Raises InputError with the command line's text (file, line and key)."""
+    ov = _overrides(overrides)
+    if isinstance(source, Scenario):
+        if not ov:
+            return source
+        return Scenario.parse(source.toml, source.file or "<scenario>", ov)
+    if isinstance(source, Mapping):
+        return Scenario.parse(_dict_to_toml(_nested(source)), "<dict>", ov)
+    return Scenario.load(os.fspath(source), ov)
+
+
+def _run_overrides(duration: Optional[float], threads: Optional[int]) -> dict:
+    extra: dict = {}
+    if duration is not None:
+        extra["run.duration"] = float(duration)
+    if threads is not None:
+        extra["run.threads"] = int(threads)
+    return extra
+
+
+def _with(sc, overrides, duration=None, threads=None) -> Scenario:
+    all_overrides = dict(overrides or {})
+    all_overrides.update(_run_overrides(duration, threads))
+    return scenario(sc, all_overrides)
+
+
+class Simulation(_core.Simulation):
+    """A simulation of an ice_structure scenario, stepped from Python (no output folder).
+
+    Its state is read as numpy arrays that view the simulation's memory (read-only, updated as it
+    steps): positions, velocities, angular_velocities [rad/s], radii, masses, bond_radii,
+    bond_normal_forces [N, tension positive], bond_shear_forces [N], bond_bending_moments [N m],
+    bond_strength_factors; copies: ids, broken_bonds (per particle), bond_pairs (n_bonds x 2),
+    bond_intact. ``structures`` lists each structure's name, position, velocity, force, moment
+    and ice load; ``energies()`` the kinetic, gravity, bond and contact energies [J]."""
+
+    def __init__(self, source: Union[PathLike, Mapping[str, Any], Scenario],
+                 overrides: Optional[Mapping[str, Any]] = None, threads: Optional[int] = None):
+        super().__init__(scenario(source, overrides), -1 if threads is None else int(threads))
+
+    def run(self, duration: float, progress: Progress = None, every: float = 1.0) -> None:
+        """Steps for ``duration`` simulated seconds (rounded to whole steps of dt).
+
+        ``progress(dict)`` is called about every ``every`` seconds of wall-clock time and at the
+        end (time, step, fraction, ice_load, broken, last). Ctrl-C stops it after the current
+        step with KeyboardInterrupt; the state stays consistent and stepping may go on."""
+        self.step(self.steps_for(duration), progress, every)
+
+
+def run(source: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[PathLike] = None,
+        overrides: Optional[Mapping[str, Any]] = None, *, force: bool = False,
+        duration: Optional[float] = None, threads: Optional[int] = None,
+        progress: Progress = None) -> dict:
+    """Runs a scenario into a folder as ``icedem run`` does (the same files for the same inputs).
+
+    ``out`` defaults to the scenario file's name + "-out"; an existing run folder is replaced only
+    with ``force``. ``progress(dict)`` gets the command's progress (time, duration, fraction, eta,
+    ice_load, broken, last). Returns {"folder", "summary", "analysis"} (the JSON files as dicts;
+    "bending" instead for a three-point bending test). Ctrl-C stops the run with
+    KeyboardInterrupt after writing a checkpoint (continue it with ``resume``)."""
+    sc = _with(source, overrides, duration, threads)
+    if out is None:
+        if not sc.file or sc.file.startswith("<"):
+            raise _bad_input("out", "give the output folder of a scenario that has no file name")
+        out = os.path.splitext(os.path.basename(sc.file))[0] + "-out"
+    return _core.run(sc, os.fspath(out), force, progress)
+
+
+def resume(out: PathLike, *, duration: Optional[float] = None, threads: Optional[int] = None,
+           progress: Progress = None) -> dict:
+    """Continues the run in ``out`` from its checkpoint (``icedem run --resume``); ``duration``
+    extends it. Returns what ``run`` returns."""
+    return _core.resume(os.fspath(out), _overrides(_run_overrides(duration, threads)), progress)
+
+
+def analyze(dir: PathLike, overrides: Optional[Mapping[str, Any]] = None,
+            reference: Optional[PathLike] = None) -> dict:
+    """Analyses a run folder's ice-load record again (``icedem analyze``), with other
+    ``analysis.*`` choices or against a measured record's figures; writes analysis.json, peaks.csv,
+    psd.csv, ... into it and returns analysis.json as a dict."""
+    return _core.analyze(os.fspath(dir), _overrides(overrides),
+                         None if reference is None else os.fspath(reference))
+
+
+def report(dir: PathLike, out: Optional[PathLike] = None, *, force: bool = False,
+           python: str = "") -> str:
+    """Writes the HTML report of a run or ensemble folder (``icedem report``); returns the path of
+    its index.html."""
+    return os.fspath(_core.report(os.fspath(dir), None if out is None else os.fspath(out), force,
+                                  python))
+
+
+def bending_test(source: Union[PathLike, Mapping[str, Any], Scenario],
+                 overrides: Optional[Mapping[str, Any]] = None, out: Optional[PathLike] = None,
+                 *, force: bool = False) -> dict:
+    """Runs a three-point bending test (a scenario of kind "three_point_bending") and returns its
+    bending.json as a dict (peak force, flexural strength, slopes, beam theory). Its files go to
+    ``out`` when given, else to a temporary folder that is removed."""
+    sc = scenario(source, overrides)
+    if out is not None:
+        return _core.bending_test(sc, os.fspath(out), force)
+    with tempfile.TemporaryDirectory(prefix="icedem-bending-") as tmp:
+        return _core.bending_test(sc, os.path.join(tmp, "test"), False)
+
+
+def bond_strength(flexural_strength: float, diameter_ratio: float, *, packing: str = "square",
+                  size_dispersion: float = 0.0, weibull_modulus: float = 0.0,
+                  fit: Optional[PathLike] = None) -> dict:
+    """The bond strength [Pa] that gives a sheet the ice's flexural strength [Pa] at D/h =
+    ``diameter_ratio`` (``icedem calibrate bond-strength``): Eq. 6 with a sweep's fit.json or the
+    built-in fit of the packing and scatter. Returns the command's JSON as a dict
+    (bond_strength_Pa, fitted_flexural_strength_Pa, the fit)."""
+    return _core.bond_strength(float(flexural_strength), float(diameter_ratio), packing,
+                               float(size_dispersion), float(weibull_modulus),
+                               None if fit is None else os.fspath(fit))
+
+
+def calibrate_sweep(out: PathLike, *, sizes=(), ratios=(), seeds=(),
+                    overrides: Optional[Mapping[str, Any]] = None, jobs: int = 0,
+                    force: bool = False) -> dict:
+    """The bond-strength calibration sweep (``icedem calibrate sweep --no-plot``): bending tests
+    over sizes, D/h ratios and seeds into ``out``; returns its fit.json as a dict."""
+    return _core.calibrate_sweep(os.fspath(out), [float(s) for s in sizes],
+                                 [float(r) for r in ratios], [int(s) for s in seeds],
+                                 _overrides(overrides), int(jobs), force)

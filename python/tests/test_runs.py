@@ -1,0 +1,134 @@
+"""Runs into folders as the command line makes them, their analysis, report and resume, Ctrl-C
+with a checkpoint, and the bending calibration."""
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import icedem
+from conftest import SMALL, SMALL_CONE, SOURCE, cli, set_args
+
+# the files of a run folder that hold no wall-clock time and no path of the folder
+SAME_FILES = ["scenario.resolved.toml", "forces.csv", "breaks.csv", "peaks.csv", "psd.csv",
+              "load.csv", "breaking.csv", "snapshots.pvd"]
+
+
+def test_run_writes_the_command_lines_files(tmp_path):
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    result = icedem.run(SMALL_CONE, py_out, SMALL)
+    cli("run", SMALL_CONE, *set_args(SMALL), "--out", cli_out, "--quiet")
+    for name in SAME_FILES:
+        assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    snaps = sorted(p.name for p in (cli_out / "snapshots").iterdir())
+    assert snaps == sorted(p.name for p in (py_out / "snapshots").iterdir())
+    for name in snaps:
+        assert (py_out / "snapshots" / name).read_bytes() == \
+            (cli_out / "snapshots" / name).read_bytes(), name
+    assert result["folder"] == py_out
+    assert result["summary"]["status"] == "completed"
+    assert result["analysis"] == json.loads((py_out / "analysis.json").read_text())
+
+
+def test_run_keeps_an_existing_folder_without_force(tmp_path):
+    out = tmp_path / "run"
+    icedem.run(SMALL_CONE, out, SMALL)
+    forces = (out / "forces.csv").read_bytes()
+    with pytest.raises(icedem.InputError) as info:
+        icedem.run(SMALL_CONE, out, SMALL)
+    assert "--force" in str(info.value)
+    assert (out / "forces.csv").read_bytes() == forces
+    icedem.run(SMALL_CONE, out, SMALL, force=True)
+    assert (out / "forces.csv").read_bytes() == forces
+
+
+def test_ctrl_c_leaves_a_checkpoint_to_resume(tmp_path):
+    """Interrupted by SIGINT half-way, the run raises KeyboardInterrupt with its checkpoint written;
+    resumed, it ends with the records of an uninterrupted run."""
+    settings = dict(SMALL, **{"run.duration": 1.5})
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    icedem.run(SMALL_CONE, whole, settings)
+    script = textwrap.dedent(f"""
+        import os, signal, icedem
+        sent = []
+        def progress(p):
+            if p["time"] > 0.2 and not sent:
+                sent.append(1)
+                os.kill(os.getpid(), signal.SIGINT)
+        try:
+            icedem.run({str(SMALL_CONE)!r}, {str(cut)!r}, {settings!r}, progress=progress)
+        except KeyboardInterrupt:
+            print("interrupted")
+    """)
+    settings_with_progress = dict(settings, **{"output.progress_interval": 0.01})
+    script = script.replace(repr(settings), repr(settings_with_progress))
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=300, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["interrupted"]
+    assert (cut / "checkpoint.bin").exists()
+    assert json.loads((cut / "summary.json").read_text())["status"] == "interrupted"
+    resumed = icedem.resume(cut)
+    assert resumed["summary"]["status"] == "completed"
+    for name in ("forces.csv", "breaks.csv"):
+        assert (cut / name).read_bytes() == (whole / name).read_bytes(), name
+
+
+def test_analyze_with_other_choices(tmp_path):
+    out = tmp_path / "run"
+    icedem.run(SMALL_CONE, out, SMALL)
+    default = icedem.analyze(out)
+    assert default["choices"]["floor_fraction"] == pytest.approx(0.2)
+    stricter = icedem.analyze(out, {"analysis.floor_fraction": 0.6})
+    assert stricter["choices"]["floor_fraction"] == pytest.approx(0.6)
+    assert stricter["peak_count"] <= default["peak_count"]
+    # as `icedem analyze` writes it
+    cli("analyze", out, "--set", "analysis.floor_fraction=0.6")
+    assert json.loads((out / "analysis.json").read_text()) == stricter
+    with pytest.raises(icedem.InputError) as info:
+        icedem.analyze(out, {"ice.thickness": 0.04})
+    assert info.value.key == "ice.thickness"
+    with pytest.raises(icedem.InputError) as info:
+        icedem.analyze(tmp_path / "nothing")
+    assert info.value.key == "dir"
+
+
+def test_report(tmp_path):
+    out = tmp_path / "run"
+    icedem.run(SMALL_CONE, out, SMALL)
+    index = icedem.report(out)
+    assert index == os.fspath(out / "report" / "index.html")
+    assert "<html" in (out / "report" / "index.html").read_text().lower()
+
+
+def test_bond_strength_equals_the_command():
+    py = icedem.bond_strength(60.6e3, 1.0)
+    r = cli("calibrate", "bond-strength", "--flexural-strength", "60.6 kPa",
+            "--diameter-ratio", "1")
+    assert py == json.loads(r.stdout)
+    rnd = icedem.bond_strength(60.6e3, 1.0, packing="random", size_dispersion=0.2,
+                               weibull_modulus=5)
+    assert rnd["bond_strength_Pa"] == pytest.approx(
+        60.6e3 * rnd["fit"]["reference_bond_strength_Pa"] / rnd["fitted_flexural_strength_Pa"])
+    with pytest.raises(icedem.InputError) as info:
+        icedem.bond_strength(60.6e3, 50.0)
+    assert info.value.key == "diameter_ratio"
+    with pytest.raises(icedem.InputError) as info:
+        icedem.bond_strength(60.6e3, 1.0, packing="random")
+    assert info.value.key == "packing"
+
+
+def test_bending_test_gives_the_beams_strength(tmp_path):
+    beam = {"ice.width": 0.05, "ice.thickness": 0.05, "ice.particle_diameter": 0.025,
+            "bending.span": 0.25}
+    r = icedem.bending_test(SOURCE / "scenarios" / "three-point-bending.toml", beam)
+    assert r["failed"] is True
+    assert r["flexural_strength_Pa"] > 0
+    out = tmp_path / "beam"
+    same = icedem.bending_test(SOURCE / "scenarios" / "three-point-bending.toml", beam, out)
+    assert (out / "bending.json").exists()
+    assert same["flexural_strength_Pa"] == r["flexural_strength_Pa"]
+    with pytest.raises(icedem.InputError):
+        icedem.bending_test(SMALL_CONE)

@@ -1,0 +1,94 @@
+"""Scenarios from Python: the command line's validation, values and error text."""
+import tomllib
+
+import pytest
+
+import icedem
+from conftest import SMALL_CONE, cli, set_args
+
+
+def without_provenance(toml_text):
+    data = tomllib.loads(toml_text)
+    data.pop("provenance", None)
+    return data
+
+
+def test_version_is_the_programs():
+    assert cli("--version").stdout.split()[-1] == icedem.__version__
+
+
+def test_file_with_overrides_resolves_as_check_does():
+    sc = icedem.scenario(SMALL_CONE, {"ice.packing": "hexagonal", "structure.velocity": 0.1})
+    assert sc.kind == "ice_structure"
+    assert sc.file == str(SMALL_CONE)
+    data = tomllib.loads(sc.toml)
+    assert data["ice"]["packing"] == "hexagonal"
+    assert data["structure"]["velocity"] == pytest.approx(0.1)
+    # `icedem check` prints the same resolved scenario (its comment lines aside)
+    out = cli("check", SMALL_CONE, "--set", "ice.packing=hexagonal", "--set",
+              "structure.velocity=0.1").stdout
+    checked = "\n".join(line for line in out.splitlines() if not line.startswith("#"))
+    assert without_provenance(checked) == without_provenance(sc.toml)
+
+
+def test_dict_scenario_equals_its_file():
+    with open(SMALL_CONE, "rb") as f:
+        tables = tomllib.load(f)
+    from_dict = icedem.scenario(tables)
+    from_file = icedem.scenario(SMALL_CONE)
+    assert without_provenance(from_dict.toml) == without_provenance(from_file.toml)
+    # dotted keys and units as strings
+    dotted = dict(tables)
+    dotted.pop("ice")
+    dotted.update({f"ice.{k}": v for k, v in tables["ice"].items()})
+    dotted["ice.thickness"] = "40 mm"
+    assert tomllib.loads(icedem.scenario(dotted).toml)["ice"]["thickness"] == pytest.approx(0.04)
+
+
+def test_scenario_with_overrides_of_a_scenario():
+    base = icedem.scenario(SMALL_CONE)
+    assert icedem.scenario(base) is base
+    changed = icedem.scenario(base, {"run.seed": 7})
+    assert changed.seed == 7 and base.seed == 1
+
+
+def test_bad_override_raises_with_the_key_and_the_commands_text():
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario(SMALL_CONE, {"ice.packing": "bogus"})
+    err = info.value
+    assert isinstance(err, ValueError)
+    assert err.key == "ice.packing" and err.line is None
+    # the command line says the same for the same --set
+    r = cli("check", SMALL_CONE, *set_args({"ice.packing": '"bogus"'}), check=False)
+    assert r.returncode == 2
+    assert r.stderr.strip() == f"icedem: error: {err}"
+
+
+def test_unknown_key_and_bad_type_name_the_key():
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario(SMALL_CONE, {"ice.thicknes": 0.03})
+    assert info.value.key == "ice.thicknes"
+    assert "unknown key" in str(info.value)
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario(SMALL_CONE, {"ice.thickness": object()})
+    assert info.value.key == "ice.thickness"
+
+
+def test_bad_file_names_file_line_and_key(tmp_path):
+    lines = SMALL_CONE.read_text().splitlines()
+    line = next(k for k, text in enumerate(lines) if text.startswith("thickness ="))
+    lines[line] = 'thickness = "32 parsecs"'
+    bad = tmp_path / "bad.toml"
+    bad.write_text("\n".join(lines) + "\n")
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario(bad)
+    err = info.value
+    assert (err.file, err.line, err.key) == (str(bad), line + 1, "ice.thickness")
+    r = cli("check", bad, check=False)
+    assert r.returncode == 2 and r.stderr.strip() == f"icedem: error: {err}"
+
+
+def test_missing_file():
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario("no-such-scenario.toml")
+    assert "no-such-scenario.toml" in str(info.value)
