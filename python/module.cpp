@@ -22,6 +22,7 @@
 
 #include "icedem/analysis/load_analysis.hpp"
 #include "icedem/calibration/strength_fit.hpp"
+#include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/run/bending_run.hpp"
 #include "icedem/run/ice_run.hpp"
@@ -326,6 +327,13 @@ PYBIND11_MODULE(_core, m) {
           "steps_for", [](const PySimulation& s, double d) { return steps_for(s, d); },
           py::arg("duration"))
       .def("ice_load", &PySimulation::ice_load, py::arg("structure") = 0)
+      .def(
+          "load_checkpoint",
+          [](PySimulation& s, const fs::path& file) {
+            const py::gil_scoped_release nogil;
+            (void)icedem::load_checkpoint(file, s.sim());
+          },
+          py::arg("file"))
       .def("state_hash", [](const PySimulation& s) { return s.sim().state_hash(); })
       .def("energies",
            [](const PySimulation& s) {

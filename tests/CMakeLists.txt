@@ -225,7 +225,7 @@ set_tests_properties(validation.calibration_sweep PROPERTIES LABELS slow TIMEOUT
 # the Python module (python/): its pytest suites, one CTest test per file, with the package of
 # this build first on the path and the command-line program to compare with
 if(ICEDEM_PYTHON)
-  foreach(suite scenario simulation runs)
+  foreach(suite scenario simulation runs examples)
     add_test(NAME python.${suite}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${PROJECT_SOURCE_DIR}/python/tests/test_${suite}.py)

@@ -154,6 +154,15 @@ class Simulation(_core.Simulation):
                  overrides: Optional[Mapping[str, Any]] = None, threads: Optional[int] = None):
         super().__init__(scenario(source, overrides), -1 if threads is None else int(threads))
 
+    @classmethod
+    def from_run(cls, dir: PathLike, threads: Optional[int] = None) -> "Simulation":
+        """The simulation of a run folder at its last checkpoint (the end of a completed run):
+        the model of its scenario.resolved.toml with the state of its checkpoint.bin."""
+        folder = os.fspath(dir)
+        sim = cls(os.path.join(folder, "scenario.resolved.toml"), threads=threads)
+        sim.load_checkpoint(os.path.join(folder, "checkpoint.bin"))
+        return sim
+
     def run(self, duration: float, progress: Progress = None, every: float = 1.0) -> None:
         """Steps for ``duration`` simulated seconds (rounded to whole steps of dt).
 

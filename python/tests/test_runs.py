@@ -32,6 +32,21 @@ def test_run_writes_the_command_lines_files(tmp_path):
     assert result["analysis"] == json.loads((py_out / "analysis.json").read_text())
 
 
+def test_simulation_of_a_finished_run(tmp_path):
+    """A run folder opened as a Simulation holds the run's final state."""
+    out = tmp_path / "run"
+    icedem.run(SMALL_CONE, out, SMALL)
+    sim = icedem.Simulation.from_run(out)
+    stepped = icedem.Simulation(SMALL_CONE, SMALL)
+    stepped.run(0.3)
+    assert sim.time == stepped.time and sim.step_count == stepped.step_count
+    assert sim.state_hash() == stepped.state_hash()
+    breaks = (out / "breaks.csv").read_text().strip().splitlines()
+    assert int(sim.broken_bonds.sum()) == 2 * (len(breaks) - 1)
+    with pytest.raises(icedem.InputError):
+        icedem.Simulation.from_run(tmp_path / "nothing")
+
+
 def test_run_keeps_an_existing_folder_without_force(tmp_path):
     out = tmp_path / "run"
     icedem.run(SMALL_CONE, out, SMALL)
