@@ -262,6 +262,14 @@ std::uint64_t steps_for(const PySimulation& s, double duration) {
   return static_cast<std::uint64_t>(std::llround(duration / s.sim().dt()));
 }
 
+// A read-only property `name` of the Simulation class: the array get(simulation) as a view.
+template <class Get>
+void def_view(py::class_<PySimulation>& cls, const char* name, Get get) {
+  cls.def_property_readonly(name, [get](const py::object& self) {
+    return view(get(self.cast<PySimulation&>().sim()), self);
+  });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -310,8 +318,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly(
           "toml", [](const Scenario& s) { return icedem::resolved_toml(s, icedem::version); });
 
-  py::class_<PySimulation>(m, "Simulation")
-      .def(py::init<Scenario, int>(), py::arg("scenario"), py::arg("threads") = -1)
+  py::class_<PySimulation> simulation(m, "Simulation");
+  simulation.def(py::init<Scenario, int>(), py::arg("scenario"), py::arg("threads") = -1)
       .def_property_readonly("scenario", &PySimulation::scenario)
       .def_property_readonly("time", [](const PySimulation& s) { return s.sim().time(); })
       .def_property_readonly("dt", [](const PySimulation& s) { return s.sim().dt(); })
@@ -346,26 +354,6 @@ PYBIND11_MODULE(_core, m) {
              d["total"] = e.total();
              return d;
            })
-      .def_property_readonly("positions",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().particles.x, self);
-                             })
-      .def_property_readonly("velocities",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().particles.v, self);
-                             })
-      .def_property_readonly("angular_velocities",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().particles.w, self);
-                             })
-      .def_property_readonly("radii",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().particles.r, self);
-                             })
-      .def_property_readonly("masses",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().particles.m, self);
-                             })
       .def_property_readonly("ids",
                              [](const PySimulation& s) {
                                const auto& id = s.sim().particles.id;
@@ -409,26 +397,6 @@ PYBIND11_MODULE(_core, m) {
                                }
                                return out;
                              })
-      .def_property_readonly("bond_radii",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().bonds.radius, self);
-                             })
-      .def_property_readonly("bond_normal_forces",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().bonds.fn, self);
-                             })
-      .def_property_readonly("bond_shear_forces",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().bonds.fs, self);
-                             })
-      .def_property_readonly("bond_bending_moments",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().bonds.ms, self);
-                             })
-      .def_property_readonly("bond_strength_factors",
-                             [](const py::object& self) {
-                               return view(self.cast<PySimulation&>().sim().bonds.strength, self);
-                             })
       .def_property_readonly("structures", [](const PySimulation& s) {
         py::list out;
         for (std::size_t k = 0; k < s.sim().structures.size(); ++k) {
@@ -445,9 +413,42 @@ PYBIND11_MODULE(_core, m) {
         return out;
       });
 
+  // views of the state (read-only numpy arrays of the simulation's own memory)
+  def_view(
+      simulation, "positions",
+      [](const icedem::Simulation& s) -> const auto& { return s.particles.x; });
+  def_view(
+      simulation, "velocities",
+      [](const icedem::Simulation& s) -> const auto& { return s.particles.v; });
+  def_view(
+      simulation, "angular_velocities",
+      [](const icedem::Simulation& s) -> const auto& { return s.particles.w; });
+  def_view(
+      simulation, "radii",
+      [](const icedem::Simulation& s) -> const auto& { return s.particles.r; });
+  def_view(
+      simulation, "masses",
+      [](const icedem::Simulation& s) -> const auto& { return s.particles.m; });
+  def_view(
+      simulation, "bond_radii",
+      [](const icedem::Simulation& s) -> const auto& { return s.bonds.radius; });
+  def_view(
+      simulation, "bond_normal_forces",
+      [](const icedem::Simulation& s) -> const auto& { return s.bonds.fn; });
+  def_view(
+      simulation, "bond_shear_forces",
+      [](const icedem::Simulation& s) -> const auto& { return s.bonds.fs; });
+  def_view(
+      simulation, "bond_bending_moments",
+      [](const icedem::Simulation& s) -> const auto& { return s.bonds.ms; });
+  def_view(
+      simulation, "bond_strength_factors",
+      [](const icedem::Simulation& s) -> const auto& { return s.bonds.strength; });
+
   m.def(
       "run",
-      [](Scenario s, const fs::path& out, bool force, const std::optional<py::function>& progress) {
+      [](Scenario s, const fs::path& out, bool force, const std::optional<py::function>& progress,
+         bool profile) {
         if (s.kind == icedem::ScenarioKind::three_point_bending) {
           (void)icedem::make_bending_test(s);  // before touching the folder
           icedem::prepare_run_folder(out, force, s);
@@ -461,10 +462,11 @@ PYBIND11_MODULE(_core, m) {
           return d;
         }
         icedem::IceRun run = icedem::IceRun::start(std::move(s), out, force);
+        if (profile) run.enable_profile();
         return finish_run(run, progress);
       },
       py::arg("scenario"), py::arg("out"), py::arg("force") = false,
-      py::arg("progress") = py::none());
+      py::arg("progress") = py::none(), py::arg("profile") = false);
 
   m.def(
       "resume",

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "icedem/generate/bench_sheet.hpp"
+#include "icedem/run/ice_run.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem::cli {
@@ -44,12 +45,13 @@ void add_bench_command(CLI::App& app, Action& run) {
       auto sim = make_bench_sheet(spec);
       for (int s = 0; s < o->warmup; ++s) sim->step();
       const auto builds0 = sim->neighbors.builds();
+      sim->profile = true;  // 14 clock reads a step: well under 0.1 % of a step of this sheet
       const auto t0 = std::chrono::steady_clock::now();
       for (int s = 0; s < o->steps; ++s) sim->step();
       const auto t1 = std::chrono::steady_clock::now();
       const double sec = std::chrono::duration<double>(t1 - t0).count();
       const double n = static_cast<double>(sim->particles.size());
-      nlohmann::json j;
+      nlohmann::ordered_json j;
       j["version"] = icedem::version;
       j["workload"] = "bonded_sheet";
       j["particles"] = sim->particles.size();
@@ -65,6 +67,7 @@ void add_bench_command(CLI::App& app, Action& run) {
       j["seconds"] = sec;
       j["particle_steps_per_s"] = n * o->steps / sec;
       j["state_hash"] = fmt::format("{:016x}", sim->state_hash());
+      j["profile"] = stage_profile_json(sim->stage_times, sim->particles.size());
       std::cout << j.dump() << "\n";
       return 0;
     };

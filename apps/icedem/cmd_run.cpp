@@ -26,7 +26,7 @@ namespace {
 
 struct RunOpts : ScenarioOptions {
   std::string out;
-  bool force = false, resume = false, quiet = false;
+  bool force = false, resume = false, quiet = false, profile = false;
 };
 
 // exit codes besides 0 and exit_bad_input
@@ -54,7 +54,8 @@ void run_analysis(const std::string& dir, const Scenario& s, bool quiet) {
 }
 
 // Steps the run with a progress line on stderr, then prints and analyses its results.
-int execute(IceRun& run, bool quiet) {
+int execute(IceRun& run, bool quiet, bool profile) {
+  if (profile) run.enable_profile();
   const Scenario& s = run.scenario();
   const Simulation& sim = run.sim();
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -87,6 +88,10 @@ int execute(IceRun& run, bool quiet) {
     return exit_failed;
   }
   if (!quiet) std::cout << run.result_line() << "\n";
+  if (profile) {
+    std::cout << "time per stage of the step (wall clock; also in summary.json):\n"
+              << stage_profile_table(run.profile());
+  }
   if (!sim.structures.empty()) run_analysis(run.folder().string(), s, quiet);
   return 0;
 }
@@ -124,7 +129,7 @@ int run_scenario(const RunOpts& o) {
                                (fs::path(o.out) / "scenario.resolved.toml").string(), o.scenario);
     }
     IceRun run = IceRun::resume(std::move(s), o.out, o.duration > 0.0);
-    return execute(run, o.quiet);
+    return execute(run, o.quiet, o.profile);
   }
   if (o.scenario.empty()) throw InputError("", 0, "SCENARIO", "give a scenario file to run");
   Scenario s = load_scenario(o.scenario, overrides_of(o));
@@ -136,7 +141,7 @@ int run_scenario(const RunOpts& o) {
     return run_bending(s, out, o.quiet);
   }
   IceRun run = IceRun::start(std::move(s), out, o.force);
-  return execute(run, o.quiet);
+  return execute(run, o.quiet, o.profile);
 }
 
 }  // namespace
@@ -188,6 +193,9 @@ void add_run_command(CLI::App& app, Action& run) {
   cmd->add_flag("--force", o->force, "Replace an existing output folder of an earlier run");
   cmd->add_flag("--resume", o->resume, "Continue the run in --out from its last checkpoint");
   cmd->add_flag("--quiet", o->quiet, "No progress output");
+  cmd->add_flag("--profile", o->profile,
+                "Time each stage of the step and the output; print them and add them to "
+                "summary.json");
   cmd->callback([o, &run] { run = [o] { return run_scenario(*o); }; });
 }
 

@@ -175,20 +175,21 @@ class Simulation(_core.Simulation):
 def run(source: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[PathLike] = None,
         overrides: Optional[Mapping[str, Any]] = None, *, force: bool = False,
         duration: Optional[float] = None, threads: Optional[int] = None,
-        progress: Progress = None) -> dict:
+        progress: Progress = None, profile: bool = False) -> dict:
     """Runs a scenario into a folder as ``icedem run`` does (the same files for the same inputs).
 
     ``out`` defaults to the scenario file's name + "-out"; an existing run folder is replaced only
     with ``force``. ``progress(dict)`` gets the command's progress (time, duration, fraction, eta,
     ice_load, broken, last). Returns {"folder", "summary", "analysis"} (the JSON files as dicts;
     "bending" instead for a three-point bending test). Ctrl-C stops the run with
-    KeyboardInterrupt after writing a checkpoint (continue it with ``resume``)."""
+    KeyboardInterrupt after writing a checkpoint (continue it with ``resume``). ``profile``: time
+    each stage of the step (``icedem run --profile``; summary["profile"])."""
     sc = _with(source, overrides, duration, threads)
     if out is None:
         if not sc.file or sc.file.startswith("<"):
             raise _bad_input("out", "give the output folder of a scenario that has no file name")
         out = os.path.splitext(os.path.basename(sc.file))[0] + "-out"
-    return _core.run(sc, os.fspath(out), force, progress)
+    return _core.run(sc, os.fspath(out), force, progress, profile)
 
 
 def resume(out: PathLike, *, duration: Optional[float] = None, threads: Optional[int] = None,

@@ -31,6 +31,24 @@ for f in forces.csv breaks.csv snapshots/snapshot_000003.vtp; do
   cmp "$work/a/$f" "$work/b/$f" || fail "$f differs between 1 and 2 threads"
 done
 grep -q '^threads = 2$' "$work/b/scenario.resolved.toml" || fail "--threads not recorded"
+# --profile times the stages of the step and the output, and changes no result
+"$icedem" run "$scenario" --out "$work/p" --threads 2 --quiet --profile > "$work/profile.txt" ||
+  fail "--profile"
+cmp "$work/b/forces.csv" "$work/p/forces.csv" || fail "--profile changed forces.csv"
+grep -q '^bonds ' "$work/profile.txt" && grep -q '^output ' "$work/profile.txt" ||
+  fail "--profile printed no table: $(cat "$work/profile.txt")"
+"$python" - "$work/p/summary.json" <<'PY' || fail "the profile in summary.json"
+import json, sys
+summary = json.load(open(sys.argv[1]))
+p = summary["profile"]
+stages = p["stages"]
+assert sorted(stages) == sorted(["integration", "neighbors", "bonds", "contacts", "gather", "structures",
+                               "water", "output"]), list(stages)
+assert abs(sum(s["seconds"] for s in stages.values()) - p["seconds"]) <= 1e-9 * p["seconds"]
+assert all(s["seconds"] >= 0 for s in stages.values())
+assert p["steps"] == summary["steps"] and p["particles"] == summary["particles"]
+PY
+grep -q '"profile"' "$work/b/summary.json" && fail "a run without --profile has a profile"
 diff <(grep -v '^threads = ' "$work/a/scenario.resolved.toml") \
      <(grep -v '^threads = ' "$work/b/scenario.resolved.toml") || fail "resolved scenarios differ"
 # --force replaces a previous run's output

@@ -51,6 +51,7 @@ TEST(NoAllocation, SteadyStateStepsAllocateNothing) {
   counting = true;
   for (int s = 0; s < 200; ++s) sim->step();
   sim->rebuild_neighbors();  // a rebuild reuses its buffers as well
+  sim->profile = true;       // and so does the stage profile
   for (int s = 0; s < 50; ++s) sim->step();
   counting = false;
   EXPECT_EQ(allocations.load(), 0);

@@ -15,6 +15,36 @@
 
 namespace icedem {
 
+const char* StageTimes::name(int stage) {
+  static constexpr std::array<const char*, count> names{
+      "integration", "neighbors", "bonds", "contacts", "gather", "structures", "water"};
+  return stage >= 0 && stage < count ? names[static_cast<std::size_t>(stage)] : "?";
+}
+
+double StageTimes::total() const {
+  double t = 0.0;
+  for (const double s : seconds) t += s;
+  return t;
+}
+
+// Adds the time since its last lap to a stage (nothing when profiling is off).
+class Simulation::StageClock {
+ public:
+  explicit StageClock(StageTimes* times) : times_(times) {
+    if (times_ != nullptr) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(StageTimes::Stage stage) {
+    if (times_ == nullptr) return;
+    const auto now = std::chrono::steady_clock::now();
+    times_->seconds[stage] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  StageTimes* times_;
+  std::chrono::steady_clock::time_point last_;
+};
+
 Simulation::Simulation(SimulationParams params) : params_(params) { use_threads(); }
 
 void Simulation::use_threads() {
@@ -59,13 +89,19 @@ void Simulation::prepare() {
 void Simulation::step() {
   if (!prepared_) prepare();
   use_threads();
+  StageClock clock(profile ? &stage_times : nullptr);
   kick_drift();  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
   for (auto& s : structures) s.position += s.velocity * dt_;
+  clock.lap(StageTimes::integration);
   if (neighbors.needs_rebuild(particles)) rebuild_neighbors();
+  clock.lap(StageTimes::neighbors);
   time_ += dt_;
   ++step_;
-  compute_loads(dt_);  // bonds first: a bond broken now is already a plain contact in this step
-  kick();              // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
+  // bonds first: a bond broken now is already a plain contact in this step
+  compute_loads(dt_, &clock);
+  kick();  // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
+  clock.lap(StageTimes::integration);
+  if (profile) ++stage_times.steps;
 }
 
 void Simulation::rebuild_neighbors() {
@@ -81,12 +117,20 @@ void Simulation::rebuild_neighbors() {
   }
 }
 
-void Simulation::compute_loads(double dt_increment) {
+void Simulation::compute_loads(double dt_increment, StageClock* clock) {
+  const auto lap = [clock](StageTimes::Stage s) {
+    if (clock != nullptr) clock->lap(s);
+  };
   compute_bond_loads(dt_increment);
+  lap(StageTimes::bonds);
   compute_contact_loads(dt_increment);
+  lap(StageTimes::contacts);
   gather_pair_loads();
+  lap(StageTimes::gather);
   compute_structure_loads(dt_increment);
+  lap(StageTimes::structures);
   if (params_.water_enabled) apply_water_loads();
+  lap(StageTimes::water);
 }
 
 void Simulation::apply_water_loads() {

@@ -1,6 +1,8 @@
 // The simulation: particle, bond and contact state, the structures, and one velocity-Verlet step.
 #pragma once
 
+#include <array>
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -39,6 +41,25 @@ class NonFiniteState : public std::runtime_error {
   std::uint32_t particle_;
 };
 
+// Wall-clock time spent in each stage of the step, summed over the steps taken while
+// Simulation::profile is on (for `icedem run --profile` and the benchmark).
+struct StageTimes {
+  enum Stage : std::uint8_t {
+    integration,  // the two half kicks and the drift, and moving the structures
+    neighbors,    // the rebuild test and the rebuilds of the neighbour list
+    bonds,        // the parallel bonds: forces, moments, failure
+    contacts,     // particle-particle contacts
+    gather,       // each particle's sum of its bond and contact loads
+    structures,   // particle-structure contacts and the structures' loads
+    water,        // buoyancy, drag and added mass
+    count
+  };
+  std::array<double, count> seconds{};  // [s]
+  std::uint64_t steps = 0;
+  static const char* name(int stage);
+  [[nodiscard]] double total() const;  // [s]
+};
+
 struct Energies {
   double kinetic = 0.0;  // translational + rotational [J]
   double gravity = 0.0;  // potential energy in the gravity field, zero at z = 0 [J]
@@ -56,6 +77,10 @@ class Simulation {
   std::vector<BondBreak> breaks;  // every bond failure so far, in time order
   // Constant external loads per particle (empty, or one entry per particle) [N], [N m].
   std::vector<Vec3> applied_force, applied_torque;
+  // On: step() adds the wall-clock time of each of its stages to stage_times (two clock reads
+  // per stage; off, none). The results do not depend on it.
+  bool profile = false;
+  StageTimes stage_times;
 
   explicit Simulation(SimulationParams params);
 
@@ -88,7 +113,8 @@ class Simulation {
   friend struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state
   void use_threads();
   void kick_drift();
-  void compute_loads(double dt_increment);
+  class StageClock;
+  void compute_loads(double dt_increment, StageClock* clock = nullptr);
   void compute_bond_loads(double dt_increment);
   void compute_contact_loads(double dt_increment);
   void gather_pair_loads();

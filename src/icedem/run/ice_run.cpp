@@ -381,6 +381,7 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   j["structures"] = structures;
   // the largest ice load of any step; the analysis adds max_force_N, that of the sampled record
   if (!sim().structures.empty()) j["max_ice_load_every_step_N"] = state_.max_load[0];
+  if (profile_) j["profile"] = profile();  // wall-clock times of this leg of the run
   write_text_atomic(out_ / "summary.json", j.dump(2) + "\n");
 }
 
@@ -431,6 +432,58 @@ std::string IceRun::result_line() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+// the stage profile
+
+nlohmann::ordered_json stage_profile_json(const StageTimes& t, std::size_t particles,
+                                          double output_seconds) {
+  const double particle_steps = static_cast<double>(particles) * static_cast<double>(t.steps);
+  const double total = t.total() + (std::isnan(output_seconds) ? 0.0 : output_seconds);
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  const auto add = [&](const char* name, double seconds) {
+    stages[name] = {
+        {"ns_per_particle_step", particle_steps > 0 ? seconds * 1e9 / particle_steps : 0.0},
+        {"seconds", seconds},
+        {"fraction", total > 0.0 ? seconds / total : 0.0}};
+  };
+  for (int k = 0; k < StageTimes::count; ++k) {
+    add(StageTimes::name(k), t.seconds[static_cast<std::size_t>(k)]);
+  }
+  if (!std::isnan(output_seconds)) add("output", output_seconds);
+  nlohmann::ordered_json j;
+  j["steps"] = t.steps;
+  j["particles"] = particles;
+  j["seconds"] = total;
+  j["ns_per_particle_step"] = particle_steps > 0 ? total * 1e9 / particle_steps : 0.0;
+  j["stages"] = stages;
+  return j;
+}
+
+std::string stage_profile_table(const nlohmann::ordered_json& profile) {
+  std::string out =
+      fmt::format("{:<12} {:>14} {:>9} {:>7}\n", "stage", "ns/particle-step", "seconds", "share");
+  for (const auto& [name, st] : profile["stages"].items()) {
+    out += fmt::format("{:<12} {:>14.2f} {:>9.2f} {:>6.1f}%\n", name,
+                       st["ns_per_particle_step"].get<double>(), st["seconds"].get<double>(),
+                       100.0 * st["fraction"].get<double>());
+  }
+  out += fmt::format("{:<12} {:>14.2f} {:>9.2f} {:>6.1f}%  ({} steps of {} particles)\n", "total",
+                     profile["ns_per_particle_step"].get<double>(),
+                     profile["seconds"].get<double>(), 100.0, profile["steps"].get<std::uint64_t>(),
+                     profile["particles"].get<std::size_t>());
+  return out;
+}
+
+void IceRun::enable_profile() {
+  profile_ = true;
+  simulation().profile = true;
+}
+
+nlohmann::ordered_json IceRun::profile() const {
+  if (!profile_) return nullptr;
+  return stage_profile_json(sim().stage_times, sim().particles.size(), output_seconds_);
+}
+
+// ---------------------------------------------------------------------------------------------
 // the loop
 
 RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
@@ -442,9 +495,20 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
     if (snapshot_every_ > 0) write_snapshot();
   }
   const double progress_every = scenario_.output.progress_interval;
+  using clock = std::chrono::steady_clock;
+  clock::time_point stepped;
   try {
     while (sim().step_count() < total_steps_) {
-      simulation().step();
+      if (profile_) {
+        const clock::time_point before = clock::now();
+        if (stepped != clock::time_point{}) {
+          output_seconds_ += std::chrono::duration<double>(before - stepped).count();
+        }
+        simulation().step();
+        stepped = clock::now();
+      } else {
+        simulation().step();
+      }
       const std::uint64_t step = sim().step_count();
       for (std::size_t k = 0; k < state_.max_load.size(); ++k) {
         const double load = ice_load(k);

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "icedem/io/records.hpp"
 #include "icedem/io/vtk.hpp"
 #include "icedem/scenario/model.hpp"
@@ -74,6 +76,15 @@ struct LoadInterval {
   [[nodiscard]] double max(double now) const { return steps > 0 ? peak : now; }
 };
 
+// The stage profile of a run or benchmark: per stage, the wall-clock time in ns per particle-step
+// and its share of the total, the steps and particles it covers; `output_seconds` (when not NaN):
+// the time of a run outside its steps (records, snapshots, checkpoints, the ice-load
+// bookkeeping), as the stage "output".
+nlohmann::ordered_json stage_profile_json(const StageTimes& t, std::size_t particles,
+                                          double output_seconds = NAN);
+// The same as a table for the terminal (one line a stage).
+std::string stage_profile_table(const nlohmann::ordered_json& profile);
+
 enum class RunStatus : std::uint8_t { completed, interrupted, failed };
 
 struct RunOutcome {
@@ -111,6 +122,12 @@ class IceRun {
   // Interrupted: a checkpoint is written to resume from. Failed (a non-finite state): the
   // records so far and the last checkpoint are kept.
   RunOutcome run(const Progress& progress = {}, const StopCheck& stop = {});
+
+  // Times each stage of the steps and the run's output from now on (this leg of a resumed run);
+  // the profile (stage_profile_json) goes into summary.json as "profile".
+  void enable_profile();
+  // The profile so far; null when it is not enabled.
+  [[nodiscard]] nlohmann::ordered_json profile() const;
 
   // What the run is about to do: its size, the sheet's thickness note, the time step and, for a
   // resumed run, where it resumes (lines with their newlines).
@@ -166,6 +183,8 @@ class IceRun {
   std::uint64_t force_every_ = 1, snapshot_every_ = 0, checkpoint_every_ = 0;
   int time_decimals_ = 6;  // enough to tell consecutive steps apart
   std::chrono::steady_clock::time_point t0_;
+  bool profile_ = false;
+  double output_seconds_ = 0.0;             // of the profile: the loop's time outside step() [s]
   std::vector<StructureLoadSample> loads_;  // the row being written (reused)
 };
 
