@@ -11,7 +11,6 @@ already complete in OUT are kept (the study can be continued with the same comma
 import argparse
 import concurrent.futures
 import json
-import math
 import os
 import pathlib
 import sys
@@ -22,9 +21,6 @@ import icedem
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 # the shortened case of tools/hsva-short.sh: a 3 m x 2.5 m sheet for 8 s
 SHORT = {"ice.length": 3.0, "ice.width": 2.5, "run.duration": 8.0}
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
-        9: 2.262, 10: 2.228}
-
 
 def value(text):
     """A --set value: a number where it reads as one, else the text (e.g. "32 mm")."""
@@ -45,15 +41,6 @@ def one_run(args):
     t0 = time.monotonic()
     icedem.run(scenario, folder, overrides, force=True, threads=1)
     return folder, time.monotonic() - t0
-
-
-def interval(values):
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return {"n": n, "mean": mean, "sd": None, "ci95": None}
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    return {"n": n, "mean": mean, "sd": sd, "ci95": T975.get(n - 1, 1.96) * sd / math.sqrt(n)}
 
 
 def main():
@@ -90,7 +77,7 @@ def main():
                 for s in range(1, a.runs + 1)]
         row = {"cone_angle_deg": angle}
         for key in ("max_force_N", "mean_peak_force_N", "peak_count", "median_peak_interval_s"):
-            row[key] = interval([r[key] for r in runs])
+            row[key] = icedem.mean_interval([r[key] for r in runs])
         for key in ("iso19906_ralston_N", "iso19906_croasdale_N"):
             row[key] = runs[0].get(key)  # the same cone and ice in every run
         study["angles"].append(row)
@@ -98,7 +85,7 @@ def main():
     plot(study, out / "cone_angle_study.png")
     for row in study["angles"]:
         mp, mx = row["mean_peak_force_N"], row["max_force_N"]
-        ci = (lambda s: f" +- {s['ci95']:.1f}" if s["ci95"] is not None else "")
+        ci = (lambda s: f" +- {s['half_width']:.1f}" if s["half_width"] is not None else "")
         iso = ""
         if row["iso19906_ralston_N"] is not None:
             iso = (f"; ISO 19906: Ralston {row['iso19906_ralston_N']:.1f} N, Croasdale "
@@ -118,7 +105,7 @@ def plot(study, path):
     for key, label, marker in (("mean_peak_force_N", "mean peak (DEM)", "o"),
                                ("max_force_N", "maximum (DEM)", "s")):
         y = [r[key]["mean"] for r in rows]
-        err = [r[key]["ci95"] or 0.0 for r in rows]
+        err = [r[key]["half_width"] or 0.0 for r in rows]
         ax.errorbar(x, y, yerr=err, marker=marker, capsize=4, label=label)
     for key, label, style in (("iso19906_ralston_N", "ISO 19906 Ralston", "--"),
                               ("iso19906_croasdale_N", "ISO 19906 Croasdale", ":")):

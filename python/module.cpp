@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "icedem/analysis/load_analysis.hpp"
+#include "icedem/analysis/statistics.hpp"
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
@@ -485,9 +486,17 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "analyze",
       [](const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& kv,
-         const std::optional<fs::path>& reference) {
+         const std::optional<fs::path>& reference, bool write) {
         const Scenario s = icedem::folder_analysis_scenario(
             dir.string(), to_overrides(kv), reference ? reference->string() : std::string(), "dir");
+        if (!write) {
+          icedem::LoadAnalysis a;
+          {
+            const py::gil_scoped_release nogil;
+            a = icedem::analyze_folder_record(dir.string(), s);
+          }
+          return json_loads(icedem::load_analysis_json(a, s).dump());
+        }
         {
           const py::gil_scoped_release nogil;
           (void)icedem::analyze_run_folder(dir.string(), s);
@@ -495,7 +504,27 @@ PYBIND11_MODULE(_core, m) {
         return json_file(dir / "analysis.json");
       },
       py::arg("dir"), py::arg("overrides") = std::vector<std::pair<std::string, std::string>>{},
-      py::arg("reference") = py::none());
+      py::arg("reference") = py::none(), py::arg("write") = true);
+
+  m.def(
+      "mean_interval",
+      [](const std::vector<double>& values, double level) {
+        const icedem::SampleSummary r = icedem::summarize_sample(values, level);
+        const auto num = [](double v) {
+          return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+        };
+        py::dict d;
+        d["n"] = r.n;
+        d["missing"] = r.missing;
+        d["mean"] = num(r.mean);
+        d["sd"] = num(r.std_dev);
+        d["level"] = r.level;
+        d["half_width"] = num(r.half_width);
+        d["low"] = num(r.low);
+        d["high"] = num(r.high);
+        return d;
+      },
+      py::arg("values"), py::arg("level") = 0.95);
 
   m.def(
       "report",

@@ -27,7 +27,8 @@ from ._core import InputError
 
 __version__: str = _core.__version__
 __all__ = ["InputError", "Scenario", "Simulation", "scenario", "run", "resume", "analyze",
-           "report", "bending_test", "bond_strength", "calibrate_sweep", "__version__"]
+           "report", "bending_test", "bond_strength", "calibrate_sweep", "mean_interval",
+           "__version__"]
 
 Scenario = _core.Scenario
 PathLike = Union[str, "os.PathLike[str]"]
@@ -200,12 +201,22 @@ def resume(out: PathLike, *, duration: Optional[float] = None, threads: Optional
 
 
 def analyze(dir: PathLike, overrides: Optional[Mapping[str, Any]] = None,
-            reference: Optional[PathLike] = None) -> dict:
+            reference: Optional[PathLike] = None, *, write: bool = True) -> dict:
     """Analyses a run folder's ice-load record again (``icedem analyze``), with other
     ``analysis.*`` choices or against a measured record's figures; writes analysis.json, peaks.csv,
-    psd.csv, ... into it and returns analysis.json as a dict."""
+    psd.csv, ... into it and returns analysis.json as a dict.
+
+    ``write=False``: the load record alone (peaks, PSD, ISO loads; no breaks or breaking
+    lengths), nothing written: fast, for studies of the analysis choices."""
     return _core.analyze(os.fspath(dir), _overrides(overrides),
-                         None if reference is None else os.fspath(reference))
+                         None if reference is None else os.fspath(reference), write)
+
+
+def mean_interval(values, level: float = 0.95) -> dict:
+    """The mean of a sample with its Student-t confidence interval, as the ensembles give it:
+    {"n", "missing" (non-finite values left out), "mean", "sd", "level", "half_width", "low",
+    "high"} (None where a sample is too small)."""
+    return _core.mean_interval([float(v) for v in values], float(level))
 
 
 def report(dir: PathLike, out: Optional[PathLike] = None, *, force: bool = False,

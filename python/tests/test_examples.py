@@ -41,3 +41,39 @@ def test_cone_angle_study(tmp_path):
     before = (out / "angle-45" / "seed-1" / "forces.csv").stat().st_mtime_ns
     assert run_example("cone_angle_study.py", *args).returncode == 0
     assert (out / "angle-45" / "seed-1" / "forces.csv").stat().st_mtime_ns == before
+
+
+def test_peak_definition_tool(tmp_path):
+    """tools/peak_definition.py on a two-run ensemble: the default row is the ensemble's own
+    analysis, and the run folders are not changed."""
+    ens = tmp_path / "ens"
+    subprocess.run([os.environ.get("ICEDEM_EXE", "icedem"), "ensemble", str(SMALL_CONE),
+                    "--runs", "2", "--jobs", "1", "--out", str(ens), "--quiet", "--duration", "0.3",
+                    "--set", "ice.length=1.0", "--set", "ice.width=0.6",
+                    "--set", "ice.packing=random", "--set", "ice.size_dispersion=0.2"],
+                   check=True, capture_output=True)
+    before = {p: p.read_bytes() for p in ens.rglob("*") if p.is_file()}
+    r = subprocess.run([sys.executable, str(SOURCE / "tools" / "peak_definition.py"), str(ens)],
+                       capture_output=True, text=True, timeout=600, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert "| default |" in r.stdout and "| floor 0.6 |" in r.stdout
+    result = json.loads((ens / "peak-definition.json").read_text())
+    default = result["variants"][0]
+    assert default["variant"] == "default"
+    means = [json.loads((ens / f"run-00{k}" / "analysis.json").read_text())["mean_peak_force_N"]
+             for k in (1, 2)]
+    assert abs(default["mean_peak_force_N"]["mean"] - sum(means) / 2) < 1e-9
+    assert default["mean_peak_force_N"]["n"] == 2
+    # a higher floor keeps fewer (or as many) peaks in every run
+    floor = next(v for v in result["variants"] if v["variant"] == "floor 0.6")
+    assert floor["peak_count"]["mean"] <= default["peak_count"]["mean"]
+    after = {p: p.read_bytes() for p in ens.rglob("*") if p.is_file() and p.name != "peak-definition.json"}
+    assert after == before
+
+
+def test_mean_interval():
+    r = icedem.mean_interval([1.0, 2.0, 3.0, float("nan")])
+    assert r["n"] == 3 and r["missing"] == 1 and r["mean"] == 2.0 and r["sd"] == 1.0
+    # t(0.975, 2 degrees of freedom) = 4.302653
+    assert abs(r["half_width"] - 4.302653 / 3 ** 0.5) < 1e-5
+    assert icedem.mean_interval([5.0])["half_width"] is None

@@ -102,6 +102,14 @@ def test_analyze_with_other_choices(tmp_path):
     # as `icedem analyze` writes it
     cli("analyze", out, "--set", "analysis.floor_fraction=0.6")
     assert json.loads((out / "analysis.json").read_text()) == stricter
+    # in memory: the same record's figures, no breaks, nothing written
+    written = (out / "analysis.json").read_bytes()
+    quick = icedem.analyze(out, {"analysis.floor_fraction": 0.6}, write=False)
+    assert (out / "analysis.json").read_bytes() == written
+    for key in ("max_force_N", "mean_peak_force_N", "peak_count", "median_peak_interval_s",
+                "dominant_frequency_Hz", "choices"):
+        assert quick[key] == stricter[key], key
+    assert "failure" not in quick and "breaking_length" not in quick
     with pytest.raises(icedem.InputError) as info:
         icedem.analyze(out, {"ice.thickness": 0.04})
     assert info.value.key == "ice.thickness"

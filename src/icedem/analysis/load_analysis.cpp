@@ -106,10 +106,13 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
   return out;
 }
 
+LoadAnalysis analyze_folder_record(const std::string& dir, const Scenario& s) {
+  return analyze_load(
+      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure), s);
+}
+
 LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& s) {
-  const LoadRecord record =
-      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
-  LoadAnalysis a = analyze_load(record, s);
+  LoadAnalysis a = analyze_folder_record(dir, s);
   const fs::path breaks = fs::path(dir) / "breaks.csv";
   if (fs::exists(breaks)) {
     a.failure = summarize_failure(breaks.string(), s, a.structure);
@@ -246,34 +249,7 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   return a;
 }
 
-void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s) {
-  const fs::path out = dir;
-  {
-    auto p = fmt::output_file((out / "peaks.csv").string());
-    p.print("time_s,force_N,interval_s\n");
-    for (std::size_t k = 0; k < a.peaks.size(); ++k) {
-      if (k == 0) {
-        p.print("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
-      } else {
-        p.print("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
-                a.peaks[k].time - a.peaks[k - 1].time);
-      }
-    }
-  }
-  {
-    auto p = fmt::output_file((out / "load.csv").string());
-    p.print("time_s,ice_load_N,filtered_N\n");
-    for (std::size_t k = 0; k < a.time.size(); ++k) {
-      p.print("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
-    }
-  }
-  {
-    auto p = fmt::output_file((out / "psd.csv").string());
-    p.print("frequency_Hz,psd_N2_per_Hz\n");
-    for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
-      p.print("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
-    }
-  }
+nlohmann::json load_analysis_json(const LoadAnalysis& a, const Scenario& s) {
   nlohmann::json j;
   const AnalysisScenario& o = a.options;
   j["structure"] = a.structure;
@@ -342,14 +318,6 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
   }
   if (a.breaking) {
     const BreakingLengths& b = *a.breaking;
-    {
-      auto p = fmt::output_file((out / "breaking.csv").string());
-      p.print("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
-      for (const BreakingEvent& e : b.events) {
-        p.print("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
-                std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
-      }
-    }
     nlohmann::json bl;
     bl["definition"] =
         "a breaking event is a bond break that frees a piece of at least min_piece particles from "
@@ -384,6 +352,46 @@ void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Sc
   } else if (!a.breaking_note.empty()) {
     j["breaking_length"] = {{"note", a.breaking_note}};
   }
+  return j;
+}
+
+void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s) {
+  const fs::path out = dir;
+  {
+    auto p = fmt::output_file((out / "peaks.csv").string());
+    p.print("time_s,force_N,interval_s\n");
+    for (std::size_t k = 0; k < a.peaks.size(); ++k) {
+      if (k == 0) {
+        p.print("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
+      } else {
+        p.print("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
+                a.peaks[k].time - a.peaks[k - 1].time);
+      }
+    }
+  }
+  {
+    auto p = fmt::output_file((out / "load.csv").string());
+    p.print("time_s,ice_load_N,filtered_N\n");
+    for (std::size_t k = 0; k < a.time.size(); ++k) {
+      p.print("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
+    }
+  }
+  {
+    auto p = fmt::output_file((out / "psd.csv").string());
+    p.print("frequency_Hz,psd_N2_per_Hz\n");
+    for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
+      p.print("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
+    }
+  }
+  if (a.breaking) {
+    auto p = fmt::output_file((out / "breaking.csv").string());
+    p.print("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
+    for (const BreakingEvent& e : a.breaking->events) {
+      p.print("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
+              std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
+    }
+  }
+  const nlohmann::json j = load_analysis_json(a, s);
   write_text_atomic(out / "analysis.json", j.dump(2) + "\n");
 
   // the headline figures join the run's summary

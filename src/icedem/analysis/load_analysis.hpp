@@ -80,6 +80,13 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& scenario);
 // headline figures to dir/summary.json (created when missing).
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s);
 
+// analysis.json of an analysis (without the breaks' parts when it has none).
+nlohmann::json load_analysis_json(const LoadAnalysis& a, const Scenario& s);
+
+// The analysis of a run folder's forces.csv alone (peaks, PSD, ISO loads; no breaks, no breaking
+// lengths), written nowhere: for studies of the analysis choices. Throws InputError as below.
+LoadAnalysis analyze_folder_record(const std::string& dir, const Scenario& scenario);
+
 // The analysis of a run folder: its forces.csv (with the scenario's [analysis] choices) and, when
 // present, its breaks.csv; the results are written into the folder (write_load_analysis).
 // Throws InputError for a record that is missing, malformed or too short to analyse.
