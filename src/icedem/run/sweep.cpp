@@ -52,7 +52,7 @@ std::string field(double v, const char* spec = "{:.7g}") {
 std::string settings_text(const Scenario& s) {
   return fmt::format(
       "{} packing{}, {}, bond Kn = {:.4g} N/m, Ks = {:.4g} N/m, contact Kn = {:.4g} N/m, friction "
-      "{:.3g}, span = {:.3g} x thickness, quasi-static periods {:.3g}{}",
+      "{:.3g}, span = {:.3g} x thickness, quasi-static periods {:.3g}{}{}",
       packing_name(s.ice.packing),
       s.ice.size_dispersion > 0.0 ? fmt::format(" (size dispersion {:.3g})", s.ice.size_dispersion)
                                   : "",
@@ -61,6 +61,7 @@ std::string settings_text(const Scenario& s) {
                           s.bond.strength_shape()),
       s.bond.normal_stiffness, s.bond.shear_stiffness, s.contact.normal_stiffness,
       s.contact.friction, s.bending.span / s.ice.thickness, s.bending.quasi_static_periods,
+      s.bending.cut ? ", cut from a larger sheet" : "",
       s.bending.kinematic ? ", loaded through its particles" : "");
 }
 
