@@ -77,7 +77,7 @@ def main():
                 for s in range(1, a.runs + 1)]
         row = {"cone_angle_deg": angle}
         for key in ("max_force_N", "mean_peak_force_N", "peak_count", "median_peak_interval_s"):
-            row[key] = icedem.mean_interval([r[key] for r in runs])
+            row[key] = icedem.mean_interval([icedem.run_statistic(r, key) for r in runs])
         for key in ("iso19906_ralston_N", "iso19906_croasdale_N"):
             row[key] = runs[0].get(key)  # the same cone and ice in every run
         study["angles"].append(row)

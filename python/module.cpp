@@ -290,7 +290,8 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  py::class_<Scenario>(m, "Scenario")
+  // dynamic attributes: the package records where a scenario came from (its _origin)
+  py::class_<Scenario>(m, "Scenario", py::dynamic_attr())
       .def_static(
           "load",
           [](const fs::path& file, const std::vector<std::pair<std::string, std::string>>& kv) {

@@ -16,8 +16,17 @@ if command -v python3 >/dev/null && [ "$(command -v python3)" != /usr/bin/python
   interpreters+=("$(command -v python3)")
 fi
 for py in "${interpreters[@]}"; do
+  # the module is built for one interpreter's extension suffix (e.g. .cpython-311-x86_64-linux-gnu.so)
+  suffix=$("$py" -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
+  if ! ls "$package_dir"/icedem/_core"$suffix" >/dev/null 2>&1; then
+    echo "icedem: skipped $py: the module was built for another Python (no _core$suffix)"
+    continue
+  fi
   site=$("$py" -c 'import site; print(site.getsitepackages()[0])')
-  mkdir -p "$site"
+  if ! mkdir -p "$site" 2>/dev/null || [ ! -w "$site" ]; then
+    site=$("$py" -c 'import site; print(site.getusersitepackages())')  # not root: the user's
+    mkdir -p "$site"
+  fi
   echo "$package_dir" > "$site/icedem.pth"
   echo "icedem: $py imports the package of $package_dir (through $site/icedem.pth)"
 done

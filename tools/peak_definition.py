@@ -48,13 +48,15 @@ def main():
         per_run = [icedem.analyze(r, overrides, write=False) for r in runs]
         row = {"variant": name, "overrides": overrides}
         for key in STATISTICS:
-            row[key] = icedem.mean_interval([float(x[key]) for x in per_run])
+            row[key] = icedem.mean_interval([icedem.run_statistic(x, key) for x in per_run])
         rows.append(row)
     result = {"ensemble": str(a.ensemble), "runs": [r.name for r in runs], "variants": rows}
     out = pathlib.Path(a.out) if a.out else pathlib.Path(a.ensemble) / "peak-definition.json"
     out.write_text(json.dumps(result, indent=2) + "\n")
 
     def cell(s, digits):
+        if s["mean"] is None:
+            return "-"  # no run has this statistic (e.g. an interval with fewer than 2 peaks)
         hw = f" ± {s['half_width']:.{digits}f}" if s["half_width"] is not None else ""
         return f"{s['mean']:.{digits}f}{hw}"
 

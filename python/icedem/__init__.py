@@ -28,6 +28,7 @@ from ._core import InputError
 __version__: str = _core.__version__
 __all__ = ["InputError", "Scenario", "Simulation", "scenario", "run", "resume", "analyze",
            "report", "bending_test", "bond_strength", "calibrate_sweep", "mean_interval",
+           "run_statistic",
            "__version__"]
 
 Scenario = _core.Scenario
@@ -116,14 +117,23 @@ def scenario(source: Union[PathLike, Mapping[str, Any], Scenario],
     ``overrides`` maps keys to values as ``--set`` does: ``{"ice.packing": "random",
     "run.duration": 2.0}``; a value may also be a string with a unit (``"32 mm"``).
     Raises InputError with the command line's text (file, line and key)."""
-    ov = _overrides(overrides)
     if isinstance(source, Scenario):
-        if not ov:
+        if not overrides:
             return source
-        return Scenario.parse(source.toml, source.file or "<scenario>", ov)
+        origin = getattr(source, "_origin", None)
+        if origin is not None:
+            # read again from where it came from, with the overrides so far and the new ones (as
+            # the command line would: derived values such as a calibrated bond strength follow)
+            first, earlier = origin
+            return scenario(first, {**earlier, **dict(overrides)})
+        return Scenario.parse(source.toml, source.file or "<scenario>", _overrides(overrides))
+    ov = _overrides(overrides)
     if isinstance(source, Mapping):
-        return Scenario.parse(_dict_to_toml(_nested(source)), "<dict>", ov)
-    return Scenario.load(os.fspath(source), ov)
+        sc = Scenario.parse(_dict_to_toml(_nested(source)), "<dict>", ov)
+    else:
+        sc = Scenario.load(os.fspath(source), ov)
+    sc._origin = (source, dict(overrides or {}))
+    return sc
 
 
 def _run_overrides(duration: Optional[float], threads: Optional[int]) -> dict:
@@ -214,9 +224,20 @@ def analyze(dir: PathLike, overrides: Optional[Mapping[str, Any]] = None,
 
 def mean_interval(values, level: float = 0.95) -> dict:
     """The mean of a sample with its Student-t confidence interval, as the ensembles give it:
-    {"n", "missing" (non-finite values left out), "mean", "sd", "level", "half_width", "low",
-    "high"} (None where a sample is too small)."""
-    return _core.mean_interval([float(v) for v in values], float(level))
+    {"n", "missing" (None and non-finite values, left out), "mean", "sd", "level", "half_width",
+    "low", "high"} (None where a sample is too small)."""
+    return _core.mean_interval([math.nan if v is None else float(v) for v in values],
+                               float(level))
+
+
+def run_statistic(analysis: Mapping[str, Any], key: str) -> float:
+    """One statistic of a run's analysis for an ensemble, as ``icedem ensemble`` reads it: NaN
+    (left out of the mean) for the median interval of a run with fewer than two peaks, where
+    analysis.json holds 0."""
+    if key == "median_peak_interval_s" and analysis.get("peak_count", 0) < 2:
+        return math.nan
+    value = analysis.get(key)
+    return math.nan if value is None else float(value)
 
 
 def report(dir: PathLike, out: Optional[PathLike] = None, *, force: bool = False,

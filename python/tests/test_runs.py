@@ -47,6 +47,16 @@ def test_simulation_of_a_finished_run(tmp_path):
         icedem.Simulation.from_run(tmp_path / "nothing")
 
 
+def test_run_with_profile(tmp_path):
+    r = icedem.run(SMALL_CONE, tmp_path / "run", SMALL, profile=True)
+    p = r["summary"]["profile"]
+    assert p["steps"] == r["summary"]["steps"]
+    assert set(p["stages"]) == {"integration", "neighbors", "bonds", "contacts", "gather",
+                                "structures", "water", "output"}
+    # the timed stages lie within the run's wall-clock time
+    assert 0 < p["seconds"] <= r["summary"]["wall_time_s"]
+
+
 def test_run_keeps_an_existing_folder_without_force(tmp_path):
     out = tmp_path / "run"
     icedem.run(SMALL_CONE, out, SMALL)
@@ -62,23 +72,18 @@ def test_run_keeps_an_existing_folder_without_force(tmp_path):
 def test_ctrl_c_leaves_a_checkpoint_to_resume(tmp_path):
     """Interrupted by SIGINT half-way, the run raises KeyboardInterrupt with its checkpoint written;
     resumed, it ends with the records of an uninterrupted run."""
-    settings = dict(SMALL, **{"run.duration": 1.5})
+    settings = dict(SMALL, **{"run.duration": 3.0})
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     icedem.run(SMALL_CONE, whole, settings)
+    # the signal comes from another thread while the run steps (no Python code runs in between)
     script = textwrap.dedent(f"""
-        import os, signal, icedem
-        sent = []
-        def progress(p):
-            if p["time"] > 0.2 and not sent:
-                sent.append(1)
-                os.kill(os.getpid(), signal.SIGINT)
+        import os, signal, threading, icedem
+        threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         try:
-            icedem.run({str(SMALL_CONE)!r}, {str(cut)!r}, {settings!r}, progress=progress)
+            icedem.run({str(SMALL_CONE)!r}, {str(cut)!r}, {settings!r})
         except KeyboardInterrupt:
             print("interrupted")
     """)
-    settings_with_progress = dict(settings, **{"output.progress_interval": 0.01})
-    script = script.replace(repr(settings), repr(settings_with_progress))
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                        timeout=300, env=os.environ)
     assert r.returncode == 0, r.stderr

@@ -52,6 +52,18 @@ def test_scenario_with_overrides_of_a_scenario():
     assert changed.seed == 7 and base.seed == 1
 
 
+def test_overrides_of_a_scenario_are_read_as_the_command_line_reads_them():
+    """A bond strength derived from ice.flexural_strength follows a changed flexural strength, as
+    with --set on the file (the resolved text holds only the derived strength)."""
+    hsva = SMALL_CONE.parent / "hsva-1010.toml"
+    base = icedem.scenario(hsva, {"run.seed": 3})
+    changed = icedem.scenario(base, {"ice.flexural_strength": "30.3 kPa"})
+    direct = icedem.scenario(hsva, {"run.seed": 3, "ice.flexural_strength": "30.3 kPa"})
+    assert changed.toml == direct.toml and changed.seed == 3
+    strength = (lambda sc: tomllib.loads(sc.toml)["bond"]["tensile_strength"])
+    assert strength(changed) == pytest.approx(strength(base) / 2, rel=1e-12)
+
+
 def test_bad_override_raises_with_the_key_and_the_commands_text():
     with pytest.raises(icedem.InputError) as info:
         icedem.scenario(SMALL_CONE, {"ice.packing": "bogus"})

@@ -178,6 +178,8 @@ IceRun::IceRun(IceRun&& o) noexcept
       checkpoint_every_(o.checkpoint_every_),
       time_decimals_(o.time_decimals_),
       t0_(o.t0_),
+      profile_(o.profile_),
+      output_seconds_(o.output_seconds_),
       loads_(std::move(o.loads_)) {}
 
 IceRun::~IceRun() { close_records(); }
