@@ -6,6 +6,7 @@
 #include <complex>
 #include <numbers>
 #include <numeric>
+#include <set>
 
 #include "icedem/generate/bonding.hpp"
 #include "icedem/generate/sheet.hpp"
@@ -172,6 +173,26 @@ TEST(RandomSheet, LayersRepeatThePatternAndBondVertically) {
   EXPECT_EQ(sh.info.count, 3 * sh.info.per_layer);
   const SheetStats st = sheet_stats(sh.info, sh.bonds);
   EXPECT_EQ(st.bonds - st.layer_bonds, 2u * sh.info.per_layer);  // one bond up from each disc
+  EXPECT_EQ(clusters(sh), 1u);
+}
+
+TEST(RandomSheet, EveryColumnIsBondedWithASizeDispersion) {
+  // spheres smaller than D leave a gap D - 2 r to the copy above them: bonded all the same
+  SheetSpec s = random_spec(12 * kD, 10 * kD, 0.2);
+  s.thickness = 3 * kD;
+  const Sheet sh = bonded(s);
+  ASSERT_EQ(sh.info.layers, 3);
+  std::size_t gapped = 0;
+  for (std::uint32_t k = 0; k < sh.info.per_layer; ++k) gapped += sh.ps.r[k] < 0.499 * kD ? 1 : 0;
+  EXPECT_GT(gapped, sh.info.per_layer / 4);  // the case this test is about
+  std::set<std::pair<std::uint32_t, std::uint32_t>> bonds;
+  for (std::size_t b = 0; b < sh.bonds.size(); ++b) bonds.emplace(sh.bonds.i[b], sh.bonds.j[b]);
+  EXPECT_EQ(bonds.size(), sh.bonds.size());  // no pair twice
+  for (std::uint32_t k = 0; k + sh.info.per_layer < sh.info.count; ++k) {
+    EXPECT_TRUE(bonds.count({k, k + sh.info.per_layer})) << k;
+  }
+  const SheetStats st = sheet_stats(sh.info, sh.bonds);
+  EXPECT_EQ(st.bonds - st.layer_bonds, 2u * sh.info.per_layer);
   EXPECT_EQ(clusters(sh), 1u);
 }
 

@@ -38,6 +38,14 @@ std::size_t bond_sheet(const ParticleStore& ps, const SheetInfo& sheet, BondStor
     }
   }
   if (sheet.layers > 1) {
+    // Each particle is bonded to the one straight above it (the layers repeat one pattern),
+    // touching or not: with a size dispersion a column's spheres of radius r leave a gap D - 2 r,
+    // and bonding by gap alone would tie the layers together only through the spheres larger than
+    // D/2.
+    for (std::uint32_t k = 0; k + sheet.per_layer < sheet.count; ++k) {
+      pairs.emplace_back(sheet.first + k, sheet.first + k + sheet.per_layer);
+    }
+    // and any other pair of neighbouring layers that touches within the tolerance
     NeighborList nl;
     nl.set_skin(gap_tolerance);
     nl.build(ps);
@@ -47,6 +55,7 @@ std::size_t bond_sheet(const ParticleStore& ps, const SheetInfo& sheet, BondStor
     }
   }
   std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   const std::size_t before = bonds.size();
   for (const auto& [i, j] : pairs) bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]));
   return bonds.size() - before;

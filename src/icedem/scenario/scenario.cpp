@@ -76,6 +76,23 @@ void check_particle_diameter(Reader& r, Target& t) {
   }
 }
 
+// Layers repeat one random pattern at a pitch of D, so a sphere of radius r > D/2 overlaps the one
+// straight above it by 2 r - D (up to s D), and the contact spring beside their bond pushes the
+// layers apart with Kn (2 r - D) from the first step (measured: two-layer beams fail at the start).
+void check_size_dispersion(Reader& r, Target& t) {
+  const IceScenario& ice = t.s->ice;
+  const double layers = std::max(1.0, std::round(ice.thickness / ice.particle_diameter));
+  if (ice.packing == Packing::random && ice.size_dispersion > 0.0 && layers > 1.0) {
+    throw r.error("ice.size_dispersion",
+                  fmt::format("a random sheet of {:g} layers (h / D = {:.3g}) needs equal "
+                              "spheres: with a size dispersion the spheres larger than D/2 "
+                              "overlap the ones above them by up to s D, and their contact "
+                              "springs push the layers apart. Use one layer (D = h) or "
+                              "ice.size_dispersion = 0",
+                              layers, ice.thickness / ice.particle_diameter));
+  }
+}
+
 void check_calibration(Reader& r, Target& t) {
   IceScenario& ice = t.s->ice;
   if (!ice.calibration.empty() && !ice.flexural_strength) {
@@ -333,6 +350,7 @@ void check_plate_added_mass(Reader& r, Target& t) {
 using Check = void (*)(Reader&, Target&);
 const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
+    {"ice.size_dispersion", check_size_dispersion},
     {"ice.calibration", check_calibration},
     {"bending.span", check_span},
     {"bending.orientation_deg", check_orientation},
