@@ -72,6 +72,7 @@ configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/ve
 
 add_library(icedem_core STATIC
   src/icedem/core/bonds.cpp
+  src/icedem/core/memory.cpp
   src/icedem/core/parallel.cpp
   src/icedem/engine/simulation.cpp
   src/icedem/engine/timestep.cpp

@@ -68,7 +68,7 @@ add_output_test(cli.run_time_step_override "time step 1e-05 s \\(set; the automa
                 icedem run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-cone.toml
                 --out ${CMAKE_CURRENT_BINARY_DIR}/run-override --force --duration 0.002
                 --set run.time_step=1e-5)
-add_output_test(cli.bench_json "\"particle_steps_per_s\".*\"state_hash\".*\"profile\".*\"bonds\""
+add_output_test(cli.bench_json "\"particle_steps_per_s\".*\"state_hash\".*\"profile\".*\"bonds\".*\"memory\".*\"bytes_per_particle\".*\"peak_resident_bytes\""
                 icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
 add_test(NAME cli.schema_markdown_is_the_document
          COMMAND sh -c "sed -n '/<!-- schema:begin/,/<!-- schema:end/p' \"$2\" > \"$3\" && \"$1\" schema --markdown | grep -v '^$' | diff \"$3\" -"

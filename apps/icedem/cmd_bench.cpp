@@ -68,6 +68,7 @@ void add_bench_command(CLI::App& app, Action& run) {
       j["particle_steps_per_s"] = n * o->steps / sec;
       j["state_hash"] = fmt::format("{:016x}", sim->state_hash());
       j["profile"] = stage_profile_json(sim->stage_times, sim->particles.size());
+      j["memory"] = memory_json(*sim);
       std::cout << j.dump() << "\n";
       return 0;
     };

@@ -91,6 +91,13 @@ int execute(IceRun& run, bool quiet, bool profile) {
   if (profile) {
     std::cout << "time per stage of the step (wall clock; also in summary.json):\n"
               << stage_profile_table(run.profile());
+    const auto memory = memory_json(sim);
+    std::cout << fmt::format(
+        "memory: {:.0f} bytes per particle, {:.0f} per bond, {:.1f} MiB in all; peak resident "
+        "{:.1f} MiB\n",
+        memory["bytes_per_particle"].get<double>(), memory["bytes_per_bond"].get<double>(),
+        static_cast<double>(memory["total_bytes"].get<std::size_t>()) / 1048576.0,
+        static_cast<double>(memory["peak_resident_bytes"].get<std::size_t>()) / 1048576.0);
   }
   if (!sim.structures.empty()) run_analysis(run.folder().string(), s, quiet);
   return 0;

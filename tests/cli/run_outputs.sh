@@ -47,7 +47,14 @@ assert sorted(stages) == sorted(["integration", "neighbors", "bonds", "contacts"
 assert abs(sum(s["seconds"] for s in stages.values()) - p["seconds"]) <= 1e-9 * p["seconds"]
 assert all(s["seconds"] >= 0 for s in stages.values())
 assert p["steps"] == summary["steps"] and p["particles"] == summary["particles"]
+m = summary["memory"]  # in every summary: bytes by store, per particle and per bond, the peak
+assert m["bytes_per_particle"] >= 221 and m["bytes_per_bond"] >= 173, m
+assert m["total_bytes"] == sum(m[k + "_bytes"] for k in ("particles", "bonds", "neighbors",
+                                                          "structures", "other")), m
+assert m["peak_resident_bytes"] >= m["total_bytes"], m
 PY
+grep -q '^memory: [0-9]* bytes per particle' "$work/profile.txt" ||
+  fail "--profile printed no memory line: $(cat "$work/profile.txt")"
 grep -q '"profile"' "$work/b/summary.json" && fail "a run without --profile has a profile"
 diff <(grep -v '^threads = ' "$work/a/scenario.resolved.toml") \
      <(grep -v '^threads = ' "$work/b/scenario.resolved.toml") || fail "resolved scenarios differ"

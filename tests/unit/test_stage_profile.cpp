@@ -1,7 +1,12 @@
 // The stage profile (Simulation::profile, stage_profile_json): every step is timed, the results
-// do not change, and the JSON's per-particle-step figures follow from the times.
+// do not change, and the JSON's per-particle-step figures follow from the times. The memory
+// accounting (memory_use, memory_json): bytes per particle and per bond, the peak resident memory.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <memory>
+
+#include "icedem/core/memory.hpp"
 #include "icedem/generate/bench_sheet.hpp"
 #include "icedem/run/ice_run.hpp"
 
@@ -44,6 +49,51 @@ TEST(StageProfile, JsonGivesNanosecondsPerParticleStep) {
   EXPECT_NE(table.find("bonds"), std::string::npos);
   EXPECT_NE(table.find("output"), std::string::npos);
   EXPECT_NE(table.find("(10 steps of 100 particles)"), std::string::npos);
+}
+
+TEST(Memory, ThePerParticleAndPerBondBytesAreTheArraysElements) {
+  // 1024 = 2^10 elements: the vectors grew by doubling to exactly their size
+  ParticleStore ps;
+  BondStore bs;
+  for (std::uint32_t k = 0; k < 1024; ++k) ps.add({0.01 * k, 0.0, 0.0}, 0.005, 900.0);
+  for (std::uint32_t k = 0; k < 1024; ++k) bs.add(k, (k + 1) % 1024, 0.004);
+  EXPECT_EQ(ps.memory_bytes(), 221U * 1024U);  // the figure the README quotes
+  bs.build_adjacency(ps.size());
+  EXPECT_EQ(bs.memory_bytes(),
+            165U * 1024U + held_bytes(bs.adj_start) + held_bytes(bs.adj));  // adj: 8 per bond
+  EXPECT_GE(held_bytes(bs.adj), 8U * 1024U);
+}
+
+TEST(Memory, JsonSplitsTheStoresAndNamesThePeak) {
+  auto sim = make_bench_sheet({20, 20, 3, 1});
+  sim->step();
+  const MemoryUse m = sim->memory_use();
+  EXPECT_EQ(m.particles, sim->particles.memory_bytes());
+  EXPECT_EQ(m.bonds, sim->bonds.memory_bytes());
+  EXPECT_EQ(m.neighbors, sim->neighbors.memory_bytes());
+  EXPECT_GE(m.particles, 221U * sim->particles.size());
+  EXPECT_GE(m.bonds, 173U * sim->bonds.size());
+  EXPECT_GT(m.neighbors, 0U);
+  const auto j = memory_json(*sim);
+  EXPECT_EQ(j["total_bytes"].get<std::size_t>(), m.total());
+  EXPECT_DOUBLE_EQ(j["bytes_per_bond"].get<double>(),
+                   static_cast<double>(m.bonds) / static_cast<double>(sim->bonds.size()));
+  EXPECT_DOUBLE_EQ(
+      j["bytes_per_particle"].get<double>(),
+      static_cast<double>(m.total() - m.bonds) / static_cast<double>(sim->particles.size()));
+  EXPECT_GE(j["peak_resident_bytes"].get<std::size_t>(), m.total());
+}
+
+TEST(Memory, PeakResidentMemoryFollowsWhatIsTouched) {
+  const std::size_t before = peak_resident_bytes();
+  EXPECT_GT(before, 0U);
+  const std::size_t size = 64U << 20;  // 64 MiB, written so that it is resident
+  auto block = std::make_unique<unsigned char[]>(size);
+  std::memset(block.get(), 1, size);
+  volatile unsigned char sink = block[size / 2];
+  (void)sink;
+  EXPECT_GE(peak_resident_bytes(), size);
+  EXPECT_GE(peak_resident_bytes(), before);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "icedem/core/memory.hpp"
 #include "icedem/math/vec3.hpp"
 
 namespace icedem {
@@ -61,6 +62,13 @@ struct BondStore {
     std::size_t n = 0;
     for (auto s : state) n += s == BondState::intact ? 1 : 0;
     return n;
+  }
+
+  // Bytes the arrays hold (173 per bond, with its two adjacency entries, when they hold no spare
+  // capacity; plus 4 per particle for adj_start).
+  [[nodiscard]] std::size_t memory_bytes() const {
+    return held_bytes(i, j, radius, state, pair, strength, fn, fs, mn, ms, force_i, moment_i,
+                      moment_j, adj_start, adj);
   }
 
   // Rebuilds the particle->bond adjacency for n_particles particles (call after adding bonds).

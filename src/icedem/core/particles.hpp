@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "icedem/core/memory.hpp"
 #include "icedem/math/quat.hpp"
 #include "icedem/math/vec3.hpp"
 
@@ -79,6 +80,11 @@ struct ParticleStore {
   }
 
   [[nodiscard]] double inertia(std::size_t k) const { return 1.0 / inv_i[k]; }
+
+  // Bytes the arrays hold (221 per particle when they hold no spare capacity).
+  [[nodiscard]] std::size_t memory_bytes() const {
+    return held_bytes(x, v, w, f, torque, q, r, inv_m, inv_i, held, m, x0, id, cell_area);
+  }
 };
 
 }  // namespace icedem

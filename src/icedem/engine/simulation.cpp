@@ -490,6 +490,18 @@ Energies Simulation::energies() const {
   return e;
 }
 
+MemoryUse Simulation::memory_use() const {
+  MemoryUse m;
+  m.particles = particles.memory_bytes();
+  m.bonds = bonds.memory_bytes();
+  m.neighbors = neighbors.memory_bytes();
+  for (const Structure& s : structures) m.structures += held_bytes(s.slots);
+  m.other =
+      held_bytes(breaks, applied_force, applied_torque, block_sums_) + held_bytes(thread_breaks_);
+  for (const auto& tb : thread_breaks_) m.other += held_bytes(tb);
+  return m;
+}
+
 Vec3 Simulation::linear_momentum() const {
   Vec3 p;
   for (std::size_t k = 0; k < particles.size(); ++k) p += particles.m[k] * particles.v[k];

@@ -60,6 +60,18 @@ struct StageTimes {
   [[nodiscard]] double total() const;  // [s]
 };
 
+// Bytes a simulation's stores hold (their capacity), by store.
+struct MemoryUse {
+  std::size_t particles = 0;   // ParticleStore
+  std::size_t bonds = 0;       // BondStore, with its particle->bond adjacency
+  std::size_t neighbors = 0;   // NeighborList: pairs, contact history, cell grid, scratch
+  std::size_t structures = 0;  // the structures' per-particle contact slots
+  std::size_t other = 0;       // break record, applied loads, per-thread scratch
+  [[nodiscard]] std::size_t total() const {
+    return particles + bonds + neighbors + structures + other;
+  }
+};
+
 struct Energies {
   double kinetic = 0.0;  // translational + rotational [J]
   double gravity = 0.0;  // potential energy in the gravity field, zero at z = 0 [J]
@@ -104,6 +116,7 @@ class Simulation {
   void rebuild_neighbors();
 
   [[nodiscard]] Energies energies() const;
+  [[nodiscard]] MemoryUse memory_use() const;
   [[nodiscard]] Vec3 linear_momentum() const;
   [[nodiscard]] Vec3 angular_momentum() const;  // about the origin
   // FNV-1a hash of positions and velocities (bit patterns), for determinism checks.

@@ -34,6 +34,13 @@ class NeighborList {
   [[nodiscard]] double skin() const { return skin_; }
   [[nodiscard]] std::size_t size() const { return pair_i.size(); }
   [[nodiscard]] std::uint64_t builds() const { return builds_; }
+  // Bytes the pair arrays, the cell grid and the build's scratch hold.
+  [[nodiscard]] std::size_t memory_bytes() const {
+    return held_bytes(pair_i, pair_j, xi, touching, bonded, force_i, moment_i, moment_j, start,
+                      by_j_start, by_j) +
+           held_bytes(x_at_build_, cell_of_, cell_start_, cell_items_, count_, old_start_,
+                      old_pair_j_, old_xi_);
+  }
 
   // Largest squared displacement of any particle since the last build (parallel, exact).
   [[nodiscard]] double max_displacement2(const ParticleStore& ps) const;

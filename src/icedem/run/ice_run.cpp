@@ -1,5 +1,7 @@
 #include "icedem/run/ice_run.hpp"
 
+#include "icedem/core/memory.hpp"
+
 #include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
@@ -384,6 +386,7 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   // the largest ice load of any step; the analysis adds max_force_N, that of the sampled record
   if (!sim().structures.empty()) j["max_ice_load_every_step_N"] = state_.max_load[0];
   if (profile_) j["profile"] = profile();  // wall-clock times of this leg of the run
+  j["memory"] = memory_json(sim());
   write_text_atomic(out_ / "summary.json", j.dump(2) + "\n");
 }
 
@@ -473,6 +476,23 @@ std::string stage_profile_table(const nlohmann::ordered_json& profile) {
                      profile["seconds"].get<double>(), 100.0, profile["steps"].get<std::uint64_t>(),
                      profile["particles"].get<std::size_t>());
   return out;
+}
+
+nlohmann::ordered_json memory_json(const Simulation& sim) {
+  const MemoryUse m = sim.memory_use();
+  const std::size_t n = sim.particles.size(), nb = sim.bonds.size();
+  nlohmann::ordered_json j;
+  j["particles_bytes"] = m.particles;
+  j["bonds_bytes"] = m.bonds;
+  j["neighbors_bytes"] = m.neighbors;
+  j["structures_bytes"] = m.structures;
+  j["other_bytes"] = m.other;
+  j["total_bytes"] = m.total();
+  j["bytes_per_particle"] =
+      n > 0 ? static_cast<double>(m.total() - m.bonds) / static_cast<double>(n) : 0.0;
+  j["bytes_per_bond"] = nb > 0 ? static_cast<double>(m.bonds) / static_cast<double>(nb) : 0.0;
+  j["peak_resident_bytes"] = peak_resident_bytes();
+  return j;
 }
 
 void IceRun::enable_profile() {

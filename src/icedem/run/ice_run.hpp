@@ -85,6 +85,10 @@ nlohmann::ordered_json stage_profile_json(const StageTimes& t, std::size_t parti
 // The same as a table for the terminal (one line a stage).
 std::string stage_profile_table(const nlohmann::ordered_json& profile);
 
+// A simulation's memory: bytes by store, bytes per particle (everything but the bonds, over the
+// particles) and per bond (the bond store over the bonds), and the process's peak resident memory.
+nlohmann::ordered_json memory_json(const Simulation& sim);
+
 enum class RunStatus : std::uint8_t { completed, interrupted, failed };
 
 struct RunOutcome {
