@@ -1,5 +1,4 @@
 // `icedem bench`: times the bonded-sheet workload and prints one JSON object.
-#include <omp.h>
 
 #include <fmt/format.h>
 #include <chrono>
@@ -9,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "icedem/core/parallel.hpp"
 #include "icedem/generate/bench_sheet.hpp"
 #include "icedem/run/ice_run.hpp"
 #include "icedem/version.hpp"
@@ -60,7 +60,7 @@ void add_bench_command(CLI::App& app, Action& run) {
       j["contact_pairs"] = sim->neighbors.size();
       j["steps"] = o->steps;
       j["warmup_steps"] = o->warmup;
-      j["threads"] = omp_get_max_threads();
+      j["threads"] = team_size(o->threads);
       j["cores"] = std::thread::hardware_concurrency();
       j["time_step_s"] = sim->dt();
       j["neighbor_rebuilds"] = sim->neighbors.builds() - builds0;

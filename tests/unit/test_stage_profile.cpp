@@ -1,12 +1,15 @@
 // The stage profile (Simulation::profile, stage_profile_json): every step is timed, the results
 // do not change, and the JSON's per-particle-step figures follow from the times. The memory
 // accounting (memory_use, memory_json): bytes per particle and per bond, the peak resident memory.
+// The step's thread team: a simulation's own count, with no process-wide OpenMP setting changed.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstring>
 #include <memory>
 
 #include "icedem/core/memory.hpp"
+#include "icedem/core/parallel.hpp"
 #include "icedem/generate/bench_sheet.hpp"
 #include "icedem/run/ice_run.hpp"
 
@@ -94,6 +97,23 @@ TEST(Memory, PeakResidentMemoryFollowsWhatIsTouched) {
   (void)sink;
   EXPECT_GE(peak_resident_bytes(), size);
   EXPECT_GE(peak_resident_bytes(), before);
+}
+
+TEST(Threads, AStepLeavesTheProcessOpenMpSettingAlone) {
+  const int before = omp_get_max_threads();
+  const std::size_t min_items = parallel_min_items();
+  omp_set_num_threads(3);
+  set_parallel_min_items(1);  // so that the small sheet's loops run in parallel
+  auto one = make_bench_sheet({20, 20, 3, 1});
+  auto two = make_bench_sheet({20, 20, 3, 2});
+  for (int s = 0; s < 20; ++s) {  // interleaved, each with its own team
+    one->step();
+    two->step();
+  }
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  EXPECT_EQ(one->state_hash(), two->state_hash());
+  set_parallel_min_items(min_items);
+  omp_set_num_threads(before);
 }
 
 }  // namespace

@@ -48,10 +48,11 @@ class Simulation::StageClock {
 Simulation::Simulation(SimulationParams params) : params_(params) { use_threads(); }
 
 void Simulation::use_threads() {
-  // The OpenMP thread count is a process-wide setting: apply this simulation's own at each step,
-  // so that simulations with different counts can run one after the other.
-  if (params_.threads > 0) omp_set_num_threads(params_.threads);
-  const auto n = static_cast<std::size_t>(omp_get_max_threads());
+  // Every parallel loop asks for this simulation's team (num_threads): no process-wide OpenMP
+  // setting is touched, so that simulations with different counts can run side by side.
+  neighbors.set_threads(params_.threads);
+  team_ = team_size(params_.threads);
+  const auto n = static_cast<std::size_t>(team_);
   if (thread_breaks_.size() < n) {
     thread_breaks_.resize(n);
     for (auto& tb : thread_breaks_) tb.reserve(64);
@@ -109,7 +110,7 @@ void Simulation::rebuild_neighbors() {
   BondStore& bs = bonds;
   NeighborList& nl = neighbors;
   const std::size_t nb = bs.size();
-#pragma omp parallel for schedule(static) if (nb >= parallel_min_items())
+#pragma omp parallel for schedule(static) num_threads(team_) if (nb >= parallel_min_items())
   for (std::size_t b = 0; b < nb; ++b) {
     const std::uint32_t k = nl.find(bs.i[b], bs.j[b]);
     bs.pair[b] = k;
@@ -139,7 +140,7 @@ void Simulation::apply_water_loads() {
   const WaterLaw water = params_.water;
   const Vec3 g = params_.gravity;
   const bool prisms = water.prism_height > 0.0;  // the solid-ice mass model
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     const bool prism = prisms && ps.cell_area[p] > 0.0;
     const WaterLoad l =
@@ -207,7 +208,7 @@ void Simulation::kick_drift() {
   const std::size_t n = ps.size();
   const double h = 0.5 * dt_, dt = dt_;
   const Vec3 g = params_.gravity;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
     add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
@@ -222,7 +223,9 @@ void Simulation::kick() {
   const double h = 0.5 * dt_;
   const Vec3 g = params_.gravity;
   bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) reduction(||     \
+                                                    : bad) \
+    num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
     add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
@@ -245,7 +248,9 @@ void Simulation::compute_bond_loads(double dt) {
   const double now = time_;
   const std::uint64_t step = step_;
   bool any_break = false;
-#pragma omp parallel for schedule(static) reduction(|| : any_break) if (nb >= parallel_min_items())
+#pragma omp parallel for schedule(static) reduction(||           \
+                                                    : any_break) \
+    num_threads(team_) if (nb >= parallel_min_items())
   for (std::size_t b = 0; b < nb; ++b) {
     if (bs.state[b] != BondState::intact) continue;
     const std::uint32_t i = bs.i[b], j = bs.j[b];
@@ -306,7 +311,7 @@ void Simulation::compute_contact_loads(double dt) {
   NeighborList& nl = neighbors;
   const LinearContactLaw law = params_.contact;
   const std::size_t np = nl.size();
-#pragma omp parallel for schedule(static) if (np >= parallel_min_items())
+#pragma omp parallel for schedule(static) num_threads(team_) if (np >= parallel_min_items())
   for (std::size_t k = 0; k < np; ++k) {
     if (nl.bonded[k]) continue;  // evaluated with its bond
     const std::uint32_t i = nl.pair_i[k], j = nl.pair_j[k];
@@ -337,7 +342,7 @@ void Simulation::gather_pair_loads() {
   const std::size_t n = ps.size();
   const Vec3* fa = applied_force.size() == n ? applied_force.data() : nullptr;
   const Vec3* ta = applied_torque.size() == n ? applied_torque.data() : nullptr;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     Vec3 f = fa ? fa[p] : Vec3{};
     Vec3 t = ta ? ta[p] : Vec3{};
@@ -382,7 +387,7 @@ void Simulation::compute_structure_loads(double dt) {
           WallSlot* slots = s.slots.data();
           Vec3* sums = block_sums_.data();
           std::uint64_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) reduction(+ : touching) num_threads(team_) if (n >= parallel_min_items())
           for (std::size_t blk = 0; blk < nblocks; ++blk) {
             Vec3 bf, bm;
             const std::size_t end = std::min(n, (blk + 1) * reduction_block);

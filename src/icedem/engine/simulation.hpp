@@ -141,6 +141,7 @@ class Simulation {
   double dt_ = 0.0;
   std::uint64_t step_ = 0;
   bool prepared_ = false;
+  int team_ = 1;  // threads of the step's parallel loops (use_threads)
   // scratch reused every step (no allocation while stepping)
   std::vector<std::vector<BondBreak>> thread_breaks_;
   std::vector<Vec3> block_sums_;

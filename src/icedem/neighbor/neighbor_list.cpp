@@ -11,7 +11,9 @@ double NeighborList::max_displacement2(const ParticleStore& ps) const {
   const std::size_t n = ps.size();
   if (x_at_build_.size() != n) return std::numeric_limits<double>::infinity();
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(static) reduction(max      \
+                                                    : worst) \
+    num_threads(team_size(threads_)) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) worst = std::max(worst, norm2(ps.x[p] - x_at_build_[p]));
   return worst;
 }
@@ -118,7 +120,8 @@ void NeighborList::build(const ParticleStore& ps) {
 
   bin_particles(ps);
   start.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(dynamic, 256) \
+    num_threads(team_size(threads_)) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     std::uint32_t k = 0;
     for_each_candidate(ps, static_cast<std::uint32_t>(p), [&](std::uint32_t) { ++k; });
@@ -134,7 +137,8 @@ void NeighborList::build(const ParticleStore& ps) {
   force_i.assign(np, Vec3{});
   moment_i.assign(np, Vec3{});
   moment_j.assign(np, Vec3{});
-#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_min_items())
+#pragma omp parallel for schedule(dynamic, 256) \
+    num_threads(team_size(threads_)) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     std::uint32_t k = start[p];
     const auto i = static_cast<std::uint32_t>(p);

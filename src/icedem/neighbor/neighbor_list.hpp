@@ -31,6 +31,8 @@ class NeighborList {
   std::vector<std::uint32_t> by_j_start, by_j;
 
   void set_skin(double skin) { skin_ = skin; }
+  // OpenMP threads of the list's parallel loops (0: the OpenMP default; core/parallel.hpp)
+  void set_threads(int threads) { threads_ = threads; }
   [[nodiscard]] double skin() const { return skin_; }
   [[nodiscard]] std::size_t size() const { return pair_i.size(); }
   [[nodiscard]] std::uint64_t builds() const { return builds_; }
@@ -60,6 +62,7 @@ class NeighborList {
   void for_each_candidate(const ParticleStore& ps, std::uint32_t i, Visit&& visit) const;
 
   double skin_ = 0.0;
+  int threads_ = 0;
   std::uint64_t builds_ = 0;
   std::vector<Vec3> x_at_build_;
   // cell grid (scratch, reused across builds)
