@@ -51,6 +51,23 @@ TEST(Sheet, HexagonalPackingAndLayers) {
   EXPECT_EQ(bond_touching_pairs(ps, bonds, 1e-9), 2 * in_layer + info.count / 2);
 }
 
+TEST(Sheet, LayerCountIsTheNearestWholeRatioAndAtLeastOne) {
+  EXPECT_EQ(sheet_layers(0.032, 0.032), 1);
+  EXPECT_EQ(sheet_layers(0.032, 0.016), 2);
+  EXPECT_EQ(sheet_layers(0.032, 0.0125), 3);  // h / D = 2.56
+  EXPECT_EQ(sheet_layers(0.032, 0.015), 2);   // h / D = 2.13
+  EXPECT_EQ(sheet_layers(0.032, 0.048), 1);   // h / D = 2/3, rounds to 1
+  EXPECT_EQ(sheet_layers(0.010, 0.048), 1);   // rounds to 0: at least one
+  // a ratio beyond int's range saturates (the scenario's particle count refuses it)
+  EXPECT_EQ(sheet_layers(1.0, 1e-300), std::numeric_limits<int>::max());
+  // the generator uses the same rule
+  ParticleStore ps;
+  SheetSpec s = spec(6 * kD, 4 * kD);
+  s.thickness = 2.6 * kD;
+  EXPECT_EQ(make_sheet(s, ps).layers, sheet_layers(s.thickness, kD));
+  EXPECT_EQ(sheet_layers(s.thickness, kD), 3);
+}
+
 TEST(Sheet, DispersionAndJitterAreBoundedAndReproducible) {
   SheetSpec s = spec(8 * kD, 8 * kD);
   s.size_dispersion = 0.1;

@@ -58,7 +58,7 @@ SheetInfo make_random_sheet(const SheetSpec& spec, ParticleStore& ps) {
   SheetInfo info;
   info.packing = Packing::random;
   info.first = static_cast<std::uint32_t>(ps.size());
-  info.layers = std::max(1, static_cast<int>(std::lround(spec.thickness / d)));
+  info.layers = sheet_layers(spec.thickness, d);
   info.lo = spec.origin;
   info.hi = {layer.rect.x1 - 0.5 * d, layer.rect.y1 - 0.5 * d,
              spec.origin.z + (info.layers - 1) * d};
@@ -107,7 +107,7 @@ SheetInfo make_sheet(const SheetSpec& spec, ParticleStore& ps) {
   info.first = static_cast<std::uint32_t>(ps.size());
   info.columns = static_cast<int>(std::floor(spec.length / d + 1e-9));
   info.rows = 1 + static_cast<int>(std::floor((spec.width - d) / row_pitch + 1e-9));
-  info.layers = std::max(1, static_cast<int>(std::lround(spec.thickness / d)));
+  info.layers = sheet_layers(spec.thickness, d);
   info.lo = spec.origin;
   info.hi = spec.origin +
             Vec3{(info.columns - 1) * d, (info.rows - 1) * row_pitch, (info.layers - 1) * d};

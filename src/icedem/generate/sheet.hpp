@@ -2,7 +2,10 @@
 // dispersion and position jitter, edge conditions, and hydrostatic placement.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,18 @@ enum class MassModel : std::uint8_t {
   sphere,  // a solid sphere of the ice's density: the sheet is lighter than the ice
   solid,   // the prism of its cell and the layer thickness: the sheet weighs and floats as ice
 };
+
+// The number of particle layers through ice of thickness h made of spheres of diameter D: the
+// nearest whole number to h / D, and at least one (the one rule for the generator, the scenario's
+// checks and the model builder). A ratio beyond int's range gives its largest value, which the
+// scenario's particle-count check refuses.
+inline int sheet_layers(double thickness, double diameter) {
+  const double n = std::round(thickness / diameter);
+  if (!(n < static_cast<double>(std::numeric_limits<int>::max()))) {
+    return std::numeric_limits<int>::max();
+  }
+  return std::max(1, static_cast<int>(n));
+}
 
 struct SheetSpec {
   double length = 1.0;      // extent in x [m]

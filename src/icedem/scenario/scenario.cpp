@@ -67,7 +67,7 @@ void check_particle_diameter(Reader& r, Target& t) {
   const double length = ice.length > 0.0 ? ice.length : 20.0 * ice.thickness;
   const double particles = std::floor(length / d) *
                            std::floor(ice.width / (0.5 * std::sqrt(3.0) * d)) *
-                           std::max(1.0, std::round(ice.thickness / d));
+                           sheet_layers(ice.thickness, d);
   if (!(particles <= max_particles)) {
     throw r.error("ice.particle_diameter",
                   fmt::format("the sheet would hold about {:.3g} particles, more than the {:.3g} "
@@ -81,10 +81,10 @@ void check_particle_diameter(Reader& r, Target& t) {
 // layers apart with Kn (2 r - D) from the first step (measured: two-layer beams fail at the start).
 void check_size_dispersion(Reader& r, Target& t) {
   const IceScenario& ice = t.s->ice;
-  const double layers = std::max(1.0, std::round(ice.thickness / ice.particle_diameter));
-  if (ice.packing == Packing::random && ice.size_dispersion > 0.0 && layers > 1.0) {
+  const int layers = sheet_layers(ice.thickness, ice.particle_diameter);
+  if (ice.packing == Packing::random && ice.size_dispersion > 0.0 && layers > 1) {
     throw r.error("ice.size_dispersion",
-                  fmt::format("a random sheet of {:g} layers (h / D = {:.3g}) needs equal "
+                  fmt::format("a random sheet of {} layers (h / D = {:.3g}) needs equal "
                               "spheres: with a size dispersion the spheres larger than D/2 "
                               "overlap the ones above them by up to s D, and their contact "
                               "springs push the layers apart. Use one layer (D = h) or "
