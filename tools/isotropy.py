@@ -6,6 +6,7 @@ Student-t interval of the bending rigidity per unit width EI/b = slope S^3 / (48
 flexural strength, and the ratios of the orientations' means; writes isotropy.json.
 
 usage: tools/isotropy.py ICEDEM OUT_DIR [--seeds N] [--jobs J] [--packings random,square]
+(packings: random (size dispersion 0.2), random_s0 (equal spheres), square, hexagonal)
 Exit 1 when a random packing's orientations differ by more than 10 % in either mean (the
 criterion of docs/models.md), 0 otherwise."""
 import argparse
@@ -36,6 +37,7 @@ strength = "0.6 MPa"
 friction = 0.0
 """
 PACKINGS = {"random": ["--set", "ice.packing=random", "--set", "ice.size_dispersion=0.2"],
+            "random_s0": ["--set", "ice.packing=random", "--set", "ice.size_dispersion=0"],
             "square": ["--set", "ice.packing=square"],
             "hexagonal": ["--set", "ice.packing=hexagonal"]}
 ANGLES = [0.0, 45.0, 90.0]
@@ -100,7 +102,7 @@ def main():
             spread = max(means) / min(means)
             summary[p][f"{q}_max_over_min"] = spread
             print(f"{p:9s} {q}: largest / smallest orientation mean = {spread:.3f}")
-            if p == "random" and spread > 1.10:
+            if p.startswith("random") and spread > 1.10:
                 failed = True
     (out / "isotropy.json").write_text(json.dumps(summary, indent=2) + "\n")
     return 1 if failed else 0

@@ -97,6 +97,31 @@ TEST(LatticeBeamTheory, RejectsAnImpossibleBeam) {
   EXPECT_THROW(lattice_beam_theory(1, 1, 0.1, 0.05, bond, kKn, 1.0), std::invalid_argument);
 }
 
+TEST(PlateRigidity, OneRandomLayerIsTheMeasuredShareOfTheSquareLattice) {
+  const ParallelBondLaw bond{kKn, kKs, 0.6e6, 0.6e6, 0.0};
+  const double d = 0.03203;
+  const double square = *lattice_plate_rigidity(Packing::square, 1, 0.0, d, bond, kKn, 1.0);
+  EXPECT_NEAR(square, 0.25 * kKn * 0.25 * d * d, 1e-9 * square);  // k_b = Kn Rb^2 / 4
+  const double s0 = *random_over_square_rigidity(0.0), s2 = *random_over_square_rigidity(0.2);
+  // the measured ratios are those of docs/models.md, and random sheets bend more easily
+  EXPECT_GT(s0, 0.5);
+  EXPECT_LT(s0, 1.0);
+  EXPECT_GT(s2, 0.5);
+  EXPECT_LT(s2, 1.0);
+  EXPECT_NEAR(*random_over_square_rigidity(0.1), 0.5 * (s0 + s2), 1e-12);  // linear between
+  EXPECT_NEAR(*lattice_plate_rigidity(Packing::random, 1, 0.2, d, bond, kKn, 1.0), s2 * square,
+              1e-9 * square);
+  // the ratio is of the stiffnesses' scale alone: doubled bonds, doubled rigidity
+  const ParallelBondLaw stiff{2 * kKn, 2 * kKs, 0.6e6, 0.6e6, 0.0};
+  EXPECT_NEAR(*lattice_plate_rigidity(Packing::random, 1, 0.2, d, stiff, 2 * kKn, 1.0),
+              2.0 * s2 * square, 1e-9 * square);
+  // not measured: several random layers, a dispersion beyond 0.2
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 2, 0.0, d / 2, bond, kKn, 1.0));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.3, d, bond, kKn, 1.0));
+  EXPECT_FALSE(random_over_square_rigidity(-0.1));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::hexagonal, 2, 0.0, d / 2, bond, kKn, 1.0));
+}
+
 // --- the simulated test ----------------------------------------------------------------------
 
 // One layer: the chain is statically determinate, so the first bond to fail is the one beside

@@ -149,7 +149,7 @@ TEST(SolidIce, FloatingStripUnderAnEdgeLoadDeflectsLikeABeamOnAnElasticFoundatio
   // lattice's plate rigidity along the rows (one layer: k_b = Kn Rb^2 / 4, the beam theory's)
   const SimulationParams prm = floating_params(kH);
   const double rigidity =
-      *lattice_plate_rigidity(Packing::square, 1, kH, prm.bond, prm.contact.kn, 1.0);
+      *lattice_plate_rigidity(Packing::square, 1, 0.0, kH, prm.bond, prm.contact.kn, 1.0);
   const double k = kRhoW * kG, beta = std::pow(k / (4.0 * rigidity), 0.25);
   const int columns = static_cast<int>(std::ceil(6.0 / beta / kH));  // beta L = 6
   const int rows = 2;
@@ -250,4 +250,38 @@ duration = 0.01
   double mass = 0.0;
   for (double pm : m.sim->particles.m) mass += pm;
   EXPECT_NEAR(mass / (m.sheet.columns * m.sheet.rows * 0.032 * 0.032), 920.0 * 0.032, 1e-9);
+}
+
+TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
+  const std::string base = R"([ice]
+length = 0.4
+width = 0.3
+thickness = 0.032
+particle_diameter = 0.032
+packing = "random"
+mass_model = "solid"
+[bond]
+strength = 1e5
+[water]
+plate_added_mass = true
+[run]
+duration = 0.01
+)";
+  const Model m = build_model(parse_scenario(base, "plate.toml"));
+  ASSERT_TRUE(m.plate_rigidity.has_value());
+  const double k_b = 0.25 * 2.5e6 * 0.016 * 0.016;
+  EXPECT_NEAR(*m.plate_rigidity, *random_over_square_rigidity(0.0) * k_b, 1e-9);
+  EXPECT_NEAR(*m.characteristic_length, std::pow(*m.plate_rigidity / (1000.0 * 9.81), 0.25), 1e-12);
+  EXPECT_NEAR(m.sim->params().water.plate_added_mass,
+              *m.characteristic_length / (920.0 / 1000.0 * 0.032), 1e-12);
+  // a dispersion the bending tests did not measure has no rigidity: the option is refused
+  std::string wide = base;
+  wide.replace(wide.find("mass_model"), 0, "size_dispersion = 0.3\n");
+  try {
+    (void)build_model(parse_scenario(wide, "plate.toml"));
+    ADD_FAILURE() << "a random sheet of dispersion 0.3 took the plate added mass";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("water.plate_added_mass"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 to 0.2"), std::string::npos) << e.what();
+  }
 }

@@ -90,9 +90,24 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double d, double spa
   return t;
 }
 
-std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double d,
-                                             const ParallelBondLaw& bond, double contact_kn,
-                                             double radius_multiplier) {
+std::optional<double> random_over_square_rigidity(double size_dispersion) {
+  // mean EI/b of 45 cut random beams over that of the square beams along their rows, both from
+  // the same run of tools/isotropy.py (docs/models.md, "Isotropy")
+  constexpr double equal_spheres = 0.9448, dispersed = 0.9287;  // s = 0 and s = 0.2
+  constexpr double measured_to = 0.2;
+  if (!(size_dispersion >= 0.0 && size_dispersion <= measured_to)) return std::nullopt;
+  return equal_spheres + (dispersed - equal_spheres) * size_dispersion / measured_to;
+}
+
+std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double size_dispersion,
+                                             double d, const ParallelBondLaw& bond,
+                                             double contact_kn, double radius_multiplier) {
+  if (packing == Packing::random) {
+    const std::optional<double> ratio = random_over_square_rigidity(size_dispersion);
+    if (layers != 1 || !ratio) return std::nullopt;
+    return *ratio *
+           *lattice_plate_rigidity(Packing::square, 1, 0.0, d, bond, contact_kn, radius_multiplier);
+  }
   if (packing == Packing::square) {
     // the span only sets the slopes, not EI
     return lattice_beam_theory(layers, 1, d, 10.0 * d, bond, contact_kn, radius_multiplier)

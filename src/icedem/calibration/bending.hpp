@@ -47,11 +47,19 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double diameter, dou
 // Plate bending rigidity per unit width [N m] of a sheet of `layers` layers of particles of
 // diameter d. Square packing, bending along the rows: the beam theory's EI above for one row,
 // divided by D (k_b = Kn Rb^2 / 4 for one layer). Hexagonal packing, one layer: the isotropic
-// (2 / sqrt 3)(9/8 k_b + 3/8 k_t), k_t = Ks Rb^2 / 2 (docs/models.md). Otherwise no lattice
-// theory is at hand: nullopt.
-std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double d,
-                                             const ParallelBondLaw& bond, double contact_kn,
-                                             double radius_multiplier);
+// (2 / sqrt 3)(9/8 k_b + 3/8 k_t), k_t = Ks Rb^2 / 2 (docs/models.md). Random packing, one layer
+// of size dispersion 0 to 0.2: no theory, but measured (random_over_square_rigidity). Otherwise
+// nullopt.
+std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double size_dispersion,
+                                             double d, const ParallelBondLaw& bond,
+                                             double contact_kn, double radius_multiplier);
+
+// The bending rigidity of beams cut from one random layer over that of square beams of the same
+// bonds, measured by tools/isotropy.py (docs/models.md: 15 seeds at each of 0, 45 and 90 degrees,
+// Table 2's stiffnesses, D = h = 32.03 mm) at size dispersion 0 and 0.2, and linear between;
+// nullopt outside [0, 0.2]. Both rigidities are linear in the stiffnesses and the same function
+// of D, so the ratio carries to other bonds and diameters with Table 2's Ks / Kn.
+std::optional<double> random_over_square_rigidity(double size_dispersion);
 
 // A beam sawn from a sheet: a sheet of beam's packing (and seed) large enough for the beam's
 // rectangle (beam.length x beam.width, centred on the origin) in any orientation is made and

@@ -156,11 +156,10 @@ Model build_model(const Scenario& s, int threads) {
   prm.water.added_mass = s.water.added_mass;
   prm.water.current = s.water.current;
   if (s.ice.mass_model == MassModel::solid) prm.water.prism_height = s.ice.particle_diameter;
-  const int layers =
-      std::max(1, static_cast<int>(std::lround(s.ice.thickness / s.ice.particle_diameter)));
+  const int layers = sheet_layers(s.ice.thickness, s.ice.particle_diameter);
   const std::optional<double> rigidity =
-      lattice_plate_rigidity(s.ice.packing, layers, s.ice.particle_diameter, prm.bond,
-                             s.contact.normal_stiffness, s.bond.radius_multiplier);
+      lattice_plate_rigidity(s.ice.packing, layers, s.ice.size_dispersion, s.ice.particle_diameter,
+                             prm.bond, s.contact.normal_stiffness, s.bond.radius_multiplier);
   std::optional<double> lc;
   if (rigidity && s.run.gravity > 0.0)
     lc = std::pow(*rigidity / (s.water.density * s.run.gravity), 0.25);
@@ -168,8 +167,9 @@ Model build_model(const Scenario& s, int threads) {
     if (!lc) {
       throw s.error("water.plate_added_mass",
                     s.run.gravity > 0.0
-                        ? "no lattice rigidity is known for this sheet (square packing, or one "
-                          "hexagonal layer), so its characteristic length is not either"
+                        ? "no plate rigidity is known for this sheet (square packing, one "
+                          "hexagonal layer, or one random layer of size dispersion 0 to 0.2), "
+                          "so its characteristic length is not either"
                         : "needs gravity (run.gravity > 0): the characteristic length "
                           "(D_p / (rho_w g))^(1/4) is infinite without it");
     }

@@ -23,8 +23,9 @@ struct Model {
   std::size_t pushed = 0;           // particles of the pushing edge (boundary.push_velocity > 0)
   double modelled_thickness = 0.0;  // layers x particle diameter [m]
   TimeStepEstimate time_step;       // the automatic choice (used unless run.time_step is set)
-  // the sheet's plate rigidity per unit width by the lattice theory (lattice_plate_rigidity) [N m]
-  // and its characteristic length (D_p / (rho_w g))^(1/4) [m]; unset where no theory is at hand
+  // the sheet's plate rigidity per unit width by the lattice theory, or measured for one random
+  // layer (lattice_plate_rigidity) [N m], and its characteristic length (D_p / (rho_w g))^(1/4)
+  // [m]; unset where neither is at hand
   std::optional<double> plate_rigidity, characteristic_length;
 };
 
