@@ -87,6 +87,18 @@ TEST(Memory, JsonSplitsTheStoresAndNamesThePeak) {
   EXPECT_GE(j["peak_resident_bytes"].get<std::size_t>(), m.total());
 }
 
+TEST(Memory, APreparedSimulationHoldsNoSpareCapacityInItsStores) {
+  // 30 x 30 = 900 particles and 2 x 30 x 29 = 1740 bonds: grown by doubling to 1024 and 2048
+  auto sim = make_bench_sheet({30, 30, 3, 1});
+  ASSERT_EQ(sim->particles.size(), 900U);
+  EXPECT_EQ(sim->particles.memory_bytes(), 221U * 900U);
+  EXPECT_EQ(sim->bonds.memory_bytes(), 173U * sim->bonds.size() + 4U * (900U + 1U));
+  const std::uint64_t before = sim->state_hash();
+  sim->step();  // the step allocates nothing in them
+  EXPECT_EQ(sim->particles.memory_bytes(), 221U * 900U);
+  EXPECT_NE(sim->state_hash(), before);
+}
+
 TEST(Memory, PeakResidentMemoryFollowsWhatIsTouched) {
   const std::size_t before = peak_resident_bytes();
   EXPECT_GT(before, 0U);

@@ -70,6 +70,11 @@ struct BondStore {
     return held_bytes(i, j, radius, state, pair, strength, fn, fs, mn, ms, force_i, moment_i,
                       moment_j, adj_start, adj);
   }
+  // Gives back the spare capacity that adding one bond at a time left (Simulation::prepare).
+  void release_spare_capacity() {
+    release_spare(i, j, radius, state, pair, strength, fn, fs, mn, ms, force_i, moment_i, moment_j,
+                  adj_start, adj);
+  }
 
   // Rebuilds the particle->bond adjacency for n_particles particles (call after adding bonds).
   void build_adjacency(std::size_t n_particles);

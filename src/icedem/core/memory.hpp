@@ -17,6 +17,12 @@ template <typename... V>
   return (held_bytes(v) + ...);
 }
 
+// Gives back the vectors' spare capacity (their size stays).
+template <typename... V>
+void release_spare(V&... v) {
+  (v.shrink_to_fit(), ...);
+}
+
 // Peak resident set size of this process so far [bytes] (0 where the system does not say).
 [[nodiscard]] std::size_t peak_resident_bytes();
 

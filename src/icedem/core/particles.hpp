@@ -85,6 +85,10 @@ struct ParticleStore {
   [[nodiscard]] std::size_t memory_bytes() const {
     return held_bytes(x, v, w, f, torque, q, r, inv_m, inv_i, held, m, x0, id, cell_area);
   }
+  // Gives back the spare capacity that adding one particle at a time left (Simulation::prepare).
+  void release_spare_capacity() {
+    release_spare(x, v, w, f, torque, q, r, inv_m, inv_i, held, m, x0, id, cell_area);
+  }
 };
 
 }  // namespace icedem

@@ -72,6 +72,9 @@ std::size_t Simulation::add_structure(Structure s) {
 void Simulation::prepare() {
   const std::size_t n = particles.size();
   bonds.build_adjacency(n);
+  // the stores grew by doubling while the model was built; nothing is added to them in a step
+  particles.release_spare_capacity();
+  bonds.release_spare_capacity();
   if (params_.skin <= 0.0) {
     double sum = 0.0;
     for (double r : particles.r) sum += 2.0 * r;
