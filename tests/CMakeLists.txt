@@ -160,6 +160,9 @@ add_output_test(cli.set_before_and_after_the_scenario "length = 0\\.5[^#]*width 
 add_output_test(cli.analyze "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
+add_output_test(cli.failure_map "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/failure_map.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${Python3_EXECUTABLE}
+         ${PROJECT_SOURCE_DIR}/tools/failure_map.py ${CMAKE_CURRENT_BINARY_DIR}/cli-failure-map)
 # `icedem report`: its script needs Python 3.11 with matplotlib and numpy
 find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
                  "matplotlib and numpy (python3-matplotlib, python3-numpy), for the report test")

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Where and how the sheet fails at a cone or cylinder: from the break record (breaks.csv), the
+breaking events (breaking.csv) and the selected peaks (peaks.csv) of finished runs.
+
+For each run, and over the runs of an ensemble (mean and 95 % Student-t interval of the runs'
+values):
+- broken bonds by their horizontal distance d from the structure's waterline surface at the
+  moment of the break (r - D_w / 2, r from the structure's axis): at the contact (d < 2 D: the
+  first rows), near (2 D to l_c / 2), at plate-bending range (l_c / 2 to 1.5 l_c) and beyond;
+  and by height: in the sheet's plane, ridden up (the break point above z = D / 2), pushed down
+  (below -1.5 D);
+- breaking events (those with a breaking length): their count, median piece size and the
+  fraction of long ones (breaking length at least l_c / 2);
+- the selected peaks by what ends them: the first breaking event from 20 ms before the peak to
+  0.2 s after it, and the mean peak force of peaks ended by a short piece (breaking length below
+  l_c / 2), a long one, or none.
+l_c is the sheet's characteristic length from analysis.json (or the ice's where the sheet has
+none). A run folder must hold scenario.resolved.toml, breaks.csv and analysis.json.
+
+usage: tools/failure_map.py RUN_OR_ENSEMBLE_DIR [RUN_OR_ENSEMBLE_DIR ...] [--out FILE.json]
+Prints a Markdown table per folder; writes FILE.json (default: failure-map.json in the first
+folder) with every number."""
+import argparse
+import csv
+import json
+import math
+import pathlib
+import sys
+import tomllib
+
+# t_0.975 for 1..30 degrees of freedom
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+# a peak is ended by the first breaking event in [t_peak - BEFORE, t_peak + AFTER] [s]
+BEFORE, AFTER = 0.02, 0.2
+
+
+def stats(values):
+    values = [v for v in values if v is not None and not math.isnan(v)]
+    n = len(values)
+    if n == 0:
+        return {"n": 0, "mean": None, "ci95_half_width": None}
+    mean = sum(values) / n
+    if n == 1:
+        return {"n": 1, "mean": mean, "ci95_half_width": None}
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    return {"n": n, "mean": mean, "sd": sd,
+            "ci95_half_width": T975[min(n - 1, 30) - 1] * sd / math.sqrt(n)}
+
+
+def read_csv(path):
+    if not path.exists():
+        return []
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def run_folders(folder):
+    folder = pathlib.Path(folder)
+    if (folder / "scenario.resolved.toml").exists():
+        return [folder]
+    return sorted(p for p in folder.glob("run-*") if (p / "analysis.json").exists())
+
+
+def analyse_run(run):
+    sc = tomllib.loads((run / "scenario.resolved.toml").read_text())
+    st = sc["structure"]
+    if "waterline_diameter" not in st:
+        sys.exit(f"{run}: the structure has no waterline diameter (a cone or a cylinder has)")
+    radius = 0.5 * st["waterline_diameter"]
+    x0 = st["position"]
+    direction = st.get("direction", [1.0, 0.0, 0.0])
+    speed = st.get("velocity", 0.0)
+    d = sc["ice"]["particle_diameter"]
+    water = sc.get("water", {}).get("level", 0.0)
+    analysis = json.loads((run / "analysis.json").read_text())
+    bl = analysis.get("breaking_length", {})
+    lc = bl.get("sheet_characteristic_length_m") or bl.get("ice_characteristic_length_m")
+    if not lc:
+        sys.exit(f"{run}: analysis.json gives no characteristic length")
+    edges = [2.0 * d, 0.5 * lc, 1.5 * lc]
+    names = ["contact (< 2 D)", "near (2 D - l_c/2)", "bending (l_c/2 - 1.5 l_c)",
+             "far (> 1.5 l_c)"]
+    counts = [0, 0, 0, 0]
+    ridden = pushed = 0
+    breaks = read_csv(run / "breaks.csv")
+    for b in breaks:
+        t = float(b["time_s"])
+        cx = x0[0] + direction[0] * speed * t
+        cy = x0[1] + direction[1] * speed * t
+        dist = math.hypot(float(b["x_m"]) - cx, float(b["y_m"]) - cy) - radius
+        k = sum(dist >= e for e in edges)
+        counts[k] += 1
+        z = float(b["z_m"]) - water
+        ridden += z > 0.5 * d
+        pushed += z < -1.5 * d
+    n = len(breaks)
+    out = {"run": str(run), "characteristic_length_m": lc, "broken_bonds": n,
+           "zones": names, "zone_edges_m": edges,
+           "broken_bond_fraction": [c / n if n else None for c in counts],
+           "ridden_up_fraction": ridden / n if n else None,
+           "pushed_down_fraction": pushed / n if n else None}
+    # an event whose crack has no break in front of the structure has no length (left out)
+    events = [(float(e["time_s"]), int(e["piece_particles"]), float(e["breaking_length_m"]))
+              for e in read_csv(run / "breaking.csv") if e["breaking_length_m"]]
+    out["events"] = len(events)
+    pieces = sorted(p for _, p, _ in events)
+    out["median_piece_particles"] = (0.5 * (pieces[(len(pieces) - 1) // 2] +
+                                            pieces[len(pieces) // 2]) if pieces else None)
+    out["long_event_fraction"] = (sum(length >= 0.5 * lc for *_, length in events) / len(events)
+                                  if events else None)
+    peaks = [(float(p["time_s"]), float(p["force_N"])) for p in read_csv(run / "peaks.csv")]
+    ended = {"short": [], "long": [], "none": []}
+    for tp, fp in peaks:
+        after = [e for e in events if tp - BEFORE <= e[0] <= tp + AFTER]
+        if not after:
+            ended["none"].append(fp)
+        else:
+            ended["long" if after[0][2] >= 0.5 * lc else "short"].append(fp)
+    out["peaks"] = len(peaks)
+    for k, v in ended.items():
+        out[f"peaks_ended_{k}"] = len(v)
+        out[f"mean_peak_ended_{k}_N"] = sum(v) / len(v) if v else None
+    return out
+
+
+def summarize(folder):
+    runs = [analyse_run(r) for r in run_folders(folder)]
+    if not runs:
+        sys.exit(f"{folder}: no finished run (a folder with analysis.json)")
+    keys = ["broken_bonds", "ridden_up_fraction", "pushed_down_fraction", "events",
+            "median_piece_particles", "long_event_fraction", "peaks", "peaks_ended_short",
+            "peaks_ended_long", "peaks_ended_none", "mean_peak_ended_short_N",
+            "mean_peak_ended_long_N", "mean_peak_ended_none_N"]
+    s = {k: stats([r[k] for r in runs]) for k in keys}
+    for z, name in enumerate(runs[0]["zones"]):
+        s[f"broken_bond_fraction {name}"] = stats([r["broken_bond_fraction"][z] for r in runs])
+    return {"folder": str(folder), "runs": runs, "statistics": s}
+
+
+def fmt(st):
+    if st["mean"] is None:
+        return "-"
+    if st["ci95_half_width"] is None:
+        return f"{st['mean']:.4g}"
+    return f"{st['mean']:.4g} +- {st['ci95_half_width']:.2g}"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("folders", nargs="+")
+    ap.add_argument("--out")
+    a = ap.parse_args()
+    results = [summarize(f) for f in a.folders]
+    print("| statistic | " + " | ".join(f"{r['folder']} (n = {len(r['runs'])})"
+                                        for r in results) + " |")
+    print("|---" * (len(results) + 1) + "|")
+    for k in results[0]["statistics"]:
+        print(f"| {k} | " + " | ".join(fmt(r["statistics"][k]) for r in results) + " |")
+    out = pathlib.Path(a.out) if a.out else pathlib.Path(a.folders[0]) / "failure-map.json"
+    out.write_text(json.dumps(results, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
