@@ -163,6 +163,9 @@ add_output_test(cli.analyze "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze
 add_output_test(cli.failure_map "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/failure_map.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${Python3_EXECUTABLE}
          ${PROJECT_SOURCE_DIR}/tools/failure_map.py ${CMAKE_CURRENT_BINARY_DIR}/cli-failure-map)
+add_output_test(cli.compare_ensembles "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_ensembles.sh
+         ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/compare_ensembles.py
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-compare-ensembles)
 # `icedem report`: its script needs Python 3.11 with matplotlib and numpy
 find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
                  "matplotlib and numpy (python3-matplotlib, python3-numpy), for the report test")
@@ -192,29 +195,51 @@ add_output_test(cli.check_hsva_1010
 # the default calibration sweep reproduces the built-in fit (below). The slow suite is green when
 # the program works.
 # The validation targets (label "targets"; ctest --preset targets) say how far the model is from
-# the tank: the shortened case against the tank's figures, and against the same case with the
-# time step halved (a single fracturing run is one realisation: its scatter is as large as the
-# time step's effect, so this comparison reports rather than decides). They fail while the model
-# misses the tank, and print by how much.
+# the tank: the shortened case against the tank's figures. They fail while the model misses the
+# tank, and print by how much. (A single fracturing run is one realisation, its scatter as large
+# as a time step's effect: the time step and the sheet size are checked on ensembles, below.)
 set(hsva_dir ${CMAKE_CURRENT_BINARY_DIR}/validation-hsva-1010)
 set(check_hsva ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_hsva.py)
 add_test(NAME validation.hsva_1010_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/hsva_run.sh $<TARGET_FILE:icedem>
                  ${PROJECT_SOURCE_DIR} ${hsva_dir}/base)
-add_test(NAME validation.hsva_1010_dt_half_run
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/hsva_run.sh $<TARGET_FILE:icedem>
-                 ${PROJECT_SOURCE_DIR} ${hsva_dir}/dt_half --set run.time_step_safety=0.25)
 set_tests_properties(validation.hsva_1010_run PROPERTIES FIXTURES_SETUP hsva_base)
-set_tests_properties(validation.hsva_1010_dt_half_run PROPERTIES FIXTURES_SETUP hsva_dt_half)
 add_test(NAME validation.hsva_1010_targets COMMAND ${Python3_EXECUTABLE} ${check_hsva} ${hsva_dir}/base)
 set_tests_properties(validation.hsva_1010_targets PROPERTIES FIXTURES_REQUIRED hsva_base)
-add_test(NAME validation.hsva_1010_time_step_halved
-         COMMAND ${Python3_EXECUTABLE} ${check_hsva} ${hsva_dir}/base --compare ${hsva_dir}/dt_half)
-set_tests_properties(validation.hsva_1010_time_step_halved PROPERTIES
-                     FIXTURES_REQUIRED "hsva_base;hsva_dt_half")
 set_tests_properties(validation.hsva_1010_run PROPERTIES LABELS slow TIMEOUT 5400)
-set_tests_properties(validation.hsva_1010_dt_half_run validation.hsva_1010_targets
-                     validation.hsva_1010_time_step_halved PROPERTIES LABELS targets TIMEOUT 5400)
+set_tests_properties(validation.hsva_1010_targets PROPERTIES LABELS targets TIMEOUT 5400)
+
+# Convergence on ensembles (label "targets"; hours on two cores: 5 runs of the shortened case take
+# about 2 hours, at half the time step about 4, on the full 5 m width about 4): the ensemble means
+# at dt and dt/2, and on the shortened 2.5 m sheet and the tank's 5 m width, must agree within
+# the 95 % Welch interval of their difference (tools/compare_ensembles.py). They report what 5
+# runs can tell; the intervals' widths are printed.
+set(ensemble_statistics max_force_N,mean_peak_force_N,median_peak_interval_s,dominant_frequency_Hz)
+set(compare_ensembles ${PROJECT_SOURCE_DIR}/tools/compare_ensembles.py)
+foreach(variant IN ITEMS dt dt_half wide)
+  set(extra)
+  if(variant STREQUAL "dt_half")
+    set(extra --set run.time_step_safety=0.25)
+  elseif(variant STREQUAL "wide")
+    set(extra --set ice.width=5)
+  endif()
+  add_test(NAME validation.hsva_1010_ensemble_${variant}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/hsva_ensemble.sh
+                   $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR} ${hsva_dir}/ensemble_${variant} 5
+                   ${extra})
+  set_tests_properties(validation.hsva_1010_ensemble_${variant} PROPERTIES
+                       FIXTURES_SETUP hsva_ensemble_${variant} LABELS targets TIMEOUT 36000)
+endforeach()
+add_test(NAME validation.hsva_1010_time_step_halved_ensembles
+         COMMAND ${Python3_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
+                 ${hsva_dir}/ensemble_dt_half --only ${ensemble_statistics})
+add_test(NAME validation.hsva_1010_sheet_width_ensembles
+         COMMAND ${Python3_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
+                 ${hsva_dir}/ensemble_wide --only ${ensemble_statistics})
+set_tests_properties(validation.hsva_1010_time_step_halved_ensembles PROPERTIES
+                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_dt_half" LABELS targets)
+set_tests_properties(validation.hsva_1010_sheet_width_ensembles PROPERTIES
+                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_wide" LABELS targets)
 
 # The default calibration sweep (about 12 minutes on two cores) reproduces the fit built into
 # icedem (data/calibration/fit.json).

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# tools/compare_ensembles.py: the Welch interval of a difference of means against the closed
+# form, the verdicts, and --only's exit code.
+# usage: compare_ensembles.sh PYTHON TOOL WORKDIR
+set -u
+python=$1 tool=$2 work=$3
+rm -rf "$work" && mkdir -p "$work/a" "$work/b" "$work/c"
+fail() { echo "FAIL: $*"; exit 1; }
+ens() {  # ens FOLDER MAX_VALUES MEAN_PEAK_VALUES
+  cat > "$1/ensemble.json" <<JSON
+{"status": "completed", "completed_runs": 3, "statistics": {
+ "max_force_N": {"values": [$2]}, "mean_peak_force_N": {"values": [$3]}}}
+JSON
+}
+ens "$work/a" "1, 2, 3" "10, 10, 10"
+ens "$work/b" "4, 5, 6" "10, 10, 10"
+ens "$work/c" "1.5, 2.5, 3.5" "11, 12, 13"
+"$python" "$tool" "$work/a" "$work/b" --out "$work/ab.json" > "$work/ab.md" || fail "a b"
+"$python" - "$work" <<'PY' || fail "numbers"
+import json, math, sys
+rows = {r["statistic"]: r for r in json.load(open(sys.argv[1] + "/ab.json"))["rows"]}
+m = rows["max_force_N"]
+# equal variances 1 and n = 3: se = sqrt(2/3), Welch df = 4, t_0.975(4) = 2.776445
+assert abs(m["difference"] - 3.0) < 1e-12, m
+assert abs(m["df"] - 4.0) < 1e-12, m
+assert abs(m["half_width"] - 2.776445 * math.sqrt(2.0 / 3.0)) < 1e-5, m
+assert m["verdict"] == "differ", m
+p = rows["mean_peak_force_N"]  # no scatter, no difference
+assert p["difference"] == 0.0 and p["half_width"] == 0.0 and p["verdict"] == "agree", p
+PY
+"$python" "$tool" "$work/a" "$work/c" --only max_force_N > "$work/ac.md" || fail "a c should agree"
+grep -q "^PASS" "$work/ac.md" || fail "no PASS line"
+"$python" "$tool" "$work/a" "$work/b" --only max_force_N > "$work/ab2.md" && fail "a b should differ"
+grep -q "^FAIL: max_force_N" "$work/ab2.md" || fail "no FAIL line"
+"$python" "$tool" "$work/a" "$work/c" --only mean_peak_force_N,peak_count > "$work/ac2.md" &&
+  fail "a statistic that is not there must fail the check"
+echo PASS

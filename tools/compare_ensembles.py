@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Do two ensembles differ? For every statistic that both ensemble.json files hold (maximum,
+mean peak, peak count, median interval, dominant frequency, broken bonds, breaking length), the
+difference of the means B - A with its 95 % Welch interval (unequal variances, Welch-
+Satterthwaite degrees of freedom). The two agree on a statistic when that interval holds zero,
+and differ when it does not; with fewer than two runs on either side nothing can be said.
+
+usage: tools/compare_ensembles.py ENSEMBLE_A ENSEMBLE_B [--only KEY,KEY] [--out FILE.json]
+ENSEMBLE_* is an ensemble folder or its ensemble.json. Prints a Markdown table; with --only,
+exits 1 when any of those statistics differ (or cannot be compared), 0 otherwise (a check that
+a change, e.g. the time step halved, leaves them alone within what the ensembles can tell)."""
+import argparse
+import json
+import math
+import pathlib
+import sys
+
+def _betainc(a, b, x):
+    """The regularized incomplete beta function I_x(a, b), by its continued fraction (modified
+    Lentz; Press et al., Numerical Recipes, 6.4)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    if x > (a + 1.0) / (a + b + 2.0):
+        return 1.0 - _betainc(b, a, 1.0 - x)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
+                     a * math.log(x) + b * math.log1p(-x)) / a
+    tiny = 1e-300
+    f, c, d = 1.0, 1.0, 0.0
+    for i in range(400):
+        m = i // 2
+        if i == 0:
+            num = 1.0
+        elif i % 2 == 0:
+            num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
+        else:
+            num = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))
+        d = 1.0 + num * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + num / c
+        c = c if abs(c) > tiny else tiny
+        f *= c * d
+        if abs(1.0 - c * d) < 1e-15:
+            break
+    return front * (f - 1.0)
+
+
+def t975(df):
+    """The 97.5 % quantile of Student's t for df > 0 degrees of freedom (fractional too):
+    P(T <= t) = 1 - I_{df / (df + t^2)}(df / 2, 1 / 2) / 2, solved by bisection."""
+    if math.isinf(df):
+        return 1.959963984540054
+    lo, hi = 0.0, 1e3
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if 1.0 - 0.5 * _betainc(0.5 * df, 0.5, df / (df + mid * mid)) < 0.975:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def welch(a_values, b_values):
+    """Difference of means b - a, its 95 % half-width and the Welch-Satterthwaite df; None for
+    the half-width and df when either side has fewer than two values."""
+    na, nb = len(a_values), len(b_values)
+    ma, mb = sum(a_values) / na, sum(b_values) / nb
+    if na < 2 or nb < 2:
+        return {"difference": mb - ma, "half_width": None, "df": None}
+    va = sum((v - ma) ** 2 for v in a_values) / (na - 1) / na
+    vb = sum((v - mb) ** 2 for v in b_values) / (nb - 1) / nb
+    if va + vb == 0.0:
+        return {"difference": mb - ma, "half_width": 0.0, "df": math.inf}
+    df = (va + vb) ** 2 / (va ** 2 / (na - 1) + vb ** 2 / (nb - 1))
+    return {"difference": mb - ma, "half_width": t975(df) * math.sqrt(va + vb), "df": df}
+
+
+def load(path):
+    p = pathlib.Path(path)
+    if p.is_dir():
+        p = p / "ensemble.json"
+    try:
+        j = json.loads(p.read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{p}: {e}")
+    if "statistics" not in j:
+        sys.exit(f"{p}: no statistics (is the ensemble finished? status {j.get('status')!r})")
+    return p, j
+
+
+def values(stat):
+    return [v for v in stat.get("values", []) if v is not None]
+
+
+def compare(a, b, keys=None):
+    rows = []
+    for key in (keys or [k for k in a["statistics"] if k in b["statistics"]]):
+        if key not in a["statistics"] or key not in b["statistics"]:
+            rows.append({"statistic": key, "verdict": "missing"})
+            continue
+        va, vb = values(a["statistics"][key]), values(b["statistics"][key])
+        if not va or not vb:
+            rows.append({"statistic": key, "verdict": "missing"})
+            continue
+        w = welch(va, vb)
+        if w["half_width"] is None:
+            verdict = "too few runs"
+        else:
+            verdict = "differ" if abs(w["difference"]) > w["half_width"] else "agree"
+        rows.append({"statistic": key, "n_a": len(va), "mean_a": sum(va) / len(va),
+                     "n_b": len(vb), "mean_b": sum(vb) / len(vb), **w, "verdict": verdict})
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("a")
+    ap.add_argument("b")
+    ap.add_argument("--only", help="comma-separated statistics that must agree (exit 1 if not)")
+    ap.add_argument("--out")
+    args = ap.parse_args()
+    pa, a = load(args.a)
+    pb, b = load(args.b)
+    keys = args.only.split(",") if args.only else None
+    rows = compare(a, b, keys)
+    print(f"A: {pa} ({a.get('completed_runs')} runs)  B: {pb} ({b.get('completed_runs')} runs)")
+    print("| statistic | A mean (n) | B mean (n) | B - A +- 95 % (Welch) | verdict |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        if "mean_a" not in r:
+            print(f"| {r['statistic']} | | | | {r['verdict']} |")
+            continue
+        hw = "-" if r["half_width"] is None else f"{r['half_width']:.4g}"
+        print(f"| {r['statistic']} | {r['mean_a']:.4g} ({r['n_a']}) | {r['mean_b']:.4g} "
+              f"({r['n_b']}) | {r['difference']:+.4g} +- {hw} | {r['verdict']} |")
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(
+            {"a": str(pa), "b": str(pb), "rows": rows}, indent=2, default=str) + "\n")
+    if keys:
+        bad = [r["statistic"] for r in rows if r["verdict"] != "agree"]
+        print("PASS" if not bad else f"FAIL: {', '.join(bad)}")
+        return 1 if bad else 0
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
