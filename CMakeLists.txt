@@ -48,12 +48,15 @@ if(ICEDEM_SANITIZE)
   target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# the plotting scripts (run with Python) and the sweep's base scenario are built into the program
+# the plotting scripts (run with Python), the sweep's base scenario and the HSVA case (the cone
+# benchmark's) are built into the program
 file(READ src/icedem/run/report.py ICEDEM_REPORT_SCRIPT)
 file(READ src/icedem/run/sweep_plot.py ICEDEM_SWEEP_SCRIPT)
 file(READ scenarios/three-point-bending.toml ICEDEM_BENDING_SCENARIO)
+file(READ scenarios/hsva-1010.toml ICEDEM_HSVA_SCENARIO)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/icedem/run/report.py
-             src/icedem/run/sweep_plot.py scenarios/three-point-bending.toml)
+             src/icedem/run/sweep_plot.py scenarios/three-point-bending.toml
+             scenarios/hsva-1010.toml)
 configure_file(src/icedem/run/builtin_files.cpp.in ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
                @ONLY)
 # the tool's own calibration fits (icedem calibrate sweep for each packing and strength scatter,

@@ -70,6 +70,8 @@ add_output_test(cli.run_time_step_override "time step 1e-05 s \\(set; the automa
                 --set run.time_step=1e-5)
 add_output_test(cli.bench_json "\"particle_steps_per_s\".*\"state_hash\".*\"profile\".*\"bonds\".*\"memory\".*\"bytes_per_particle\".*\"peak_resident_bytes\""
                 icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
+add_output_test(cli.bench_cone "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cone.sh
+                $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/cli-bench-cone)
 add_test(NAME cli.schema_markdown_is_the_document
          COMMAND sh -c "sed -n '/<!-- schema:begin/,/<!-- schema:end/p' \"$2\" > \"$3\" && \"$1\" schema --markdown | grep -v '^$' | diff \"$3\" -"
                  sh $<TARGET_FILE:icedem> ${PROJECT_SOURCE_DIR}/docs/scenario-format.md

@@ -1,7 +1,10 @@
-// `icedem bench`: times the bonded-sheet workload and prints one JSON object.
+// `icedem bench`: times a workload and prints one JSON object. bonded_sheet: the peers' workload,
+// a square bonded sheet with random velocities; cone: the shortened HSVA test 1010 case continued
+// from a state in mid-breaking (contacts, breaks, water and the cone all count).
 
 #include <fmt/format.h>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -10,23 +13,147 @@
 #include "commands.hpp"
 #include "icedem/core/parallel.hpp"
 #include "icedem/generate/bench_sheet.hpp"
+#include "icedem/io/checkpoint.hpp"
+#include "icedem/run/builtin_files.hpp"
 #include "icedem/run/ice_run.hpp"
+#include "icedem/scenario/model.hpp"
 #include "icedem/version.hpp"
 
 namespace icedem::cli {
+namespace {
+
+struct BenchOpts {
+  std::string workload = "bonded_sheet";
+  int nx = 200, ny = 200, steps = 1000, threads = 0, warmup = 20;
+  std::uint64_t seed = 12345;
+  std::string state;        // cone: the mid-breaking state's checkpoint ("": made, not kept)
+  double start_time = 2.0;  // cone: simulated time of the state [s]
+};
+
+// The figures both workloads report, after `steps` timed steps that took `sec`.
+nlohmann::ordered_json timing_json(const Simulation& sim, const BenchOpts& o, double sec,
+                                   std::uint64_t rebuilds) {
+  const double n = static_cast<double>(sim.particles.size());
+  nlohmann::ordered_json j;
+  j["version"] = icedem::version;
+  j["workload"] = o.workload;
+  j["particles"] = sim.particles.size();
+  j["bonds"] = sim.bonds.size();
+  j["intact_bonds"] = sim.bonds.intact_count();
+  j["contact_pairs"] = sim.neighbors.size();
+  j["steps"] = o.steps;
+  j["warmup_steps"] = o.warmup;
+  j["threads"] = team_size(o.threads);
+  j["cores"] = std::thread::hardware_concurrency();
+  j["time_step_s"] = sim.dt();
+  j["neighbor_rebuilds"] = rebuilds;
+  j["seconds"] = sec;
+  j["particle_steps_per_s"] = n * o.steps / sec;
+  j["state_hash"] = fmt::format("{:016x}", sim.state_hash());
+  j["profile"] = stage_profile_json(sim.stage_times, sim.particles.size());
+  j["memory"] = memory_json(sim);
+  return j;
+}
+
+// Times o.steps steps of `sim` after o.warmup untimed ones; returns seconds and rebuilds.
+std::pair<double, std::uint64_t> time_steps(Simulation& sim, const BenchOpts& o) {
+  for (int s = 0; s < o.warmup; ++s) sim.step();
+  const auto builds0 = sim.neighbors.builds();
+  sim.profile = true;  // 14 clock reads a step: well under 0.1 % of a step of these sheets
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < o.steps; ++s) sim.step();
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {sec, sim.neighbors.builds() - builds0};
+}
+
+int bench_sheet(const BenchOpts& o) {
+  BenchSheetSpec spec{o.nx, o.ny, o.seed, o.threads};
+  auto sim = make_bench_sheet(spec);
+  const auto [sec, rebuilds] = time_steps(*sim, o);
+  std::cout << timing_json(*sim, o, sec, rebuilds).dump() << "\n";
+  return 0;
+}
+
+// The shortened HSVA case (tools/hsva-short.sh: 3 m x 2.5 m) of the built-in
+// scenarios/hsva-1010.toml, without its reference file (no analysis is made).
+Scenario cone_scenario() {
+  const std::vector<Override> sets =
+      parse_overrides({"ice.length=3", "ice.width=2.5", "analysis.reference=\"\""});
+  return parse_scenario(std::string(hsva_scenario_text), "scenarios/hsva-1010.toml (built in)",
+                        sets);
+}
+
+int bench_cone(const BenchOpts& o) {
+  const Scenario s = cone_scenario();
+  Model m = build_model(s, o.threads);
+  Simulation& sim = *m.sim;
+  const std::filesystem::path state = o.state;
+  bool made = false;
+  double making_s = 0.0;
+  if (!o.state.empty() && std::filesystem::exists(state)) {
+    try {
+      (void)load_checkpoint(state, sim);
+    } catch (const CheckpointError& e) {
+      std::cerr << "icedem bench: " << e.what()
+                << "\n(delete it, and the state is made again)\n";
+      return 2;
+    }
+    if (std::fabs(sim.time() - o.start_time) > 0.5 * sim.dt()) {
+      std::cerr << fmt::format(
+          "icedem bench: {} holds the state at t = {:g} s, not at --start-time {:g} s: delete "
+          "it or give its time\n",
+          o.state, sim.time(), o.start_time);
+      return 2;
+    }
+  } else {
+    // to the middle of the breaking: the cone meets the edge at once and breaks bonds from
+    // about 0.1 s on; the analysis leaves out the first second
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto steps = static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()));
+    const std::uint64_t tenth = std::max<std::uint64_t>(1, steps / 10);
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      sim.step();
+      if ((k + 1) % tenth == 0) {
+        std::cerr << fmt::format(
+            "icedem bench: making the mid-breaking state: t = {:.2f} of {:g} s\n", sim.time(),
+            o.start_time);
+      }
+    }
+    making_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    made = true;
+    if (!o.state.empty()) save_checkpoint(state, sim, "");
+  }
+  const std::size_t broken0 = sim.bonds.size() - sim.bonds.intact_count();
+  const auto [sec, rebuilds] = time_steps(sim, o);
+  nlohmann::ordered_json j = timing_json(sim, o, sec, rebuilds);
+  j["scenario"] = "scenarios/hsva-1010.toml (built in), 3 m x 2.5 m (the shortened case)";
+  j["start_time_s"] = o.start_time;
+  j["broken_bonds_at_start"] = broken0;
+  j["bonds_broken_while_timed"] = sim.bonds.size() - sim.bonds.intact_count() - broken0;
+  j["state_file"] = o.state.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.state);
+  j["state_made"] = made;
+  if (made) j["state_making_seconds"] = making_s;
+  std::cout << j.dump() << "\n";
+  return 0;
+}
+
+}  // namespace
 
 void add_bench_command(CLI::App& app, Action& run) {
   auto* cmd = app.add_subcommand(
-      "bench", "Time the bonded-sheet workload (the peers' workload) and print JSON on stdout");
-  struct Opts {
-    int nx = 200, ny = 200, steps = 1000, threads = 0, warmup = 20;
-    std::uint64_t seed = 12345;
-  };
-  auto o = std::make_shared<Opts>();
-  cmd->add_option("--nx", o->nx, "Particles along x")
+      "bench",
+      "Time a workload (bonded_sheet: the peers' workload; cone: the shortened HSVA case in "
+      "mid-breaking) and print JSON on stdout");
+  auto o = std::make_shared<BenchOpts>();
+  cmd->add_option("--workload", o->workload,
+                  "bonded_sheet: a square bonded sheet (--nx x --ny); cone: the shortened HSVA "
+                  "1010 case continued from --start-time")
+      ->check(CLI::IsMember({"bonded_sheet", "cone"}))
+      ->capture_default_str();
+  cmd->add_option("--nx", o->nx, "bonded_sheet: particles along x")
       ->check(CLI::Range(3, 100000))
       ->capture_default_str();
-  cmd->add_option("--ny", o->ny, "Particles along y")
+  cmd->add_option("--ny", o->ny, "bonded_sheet: particles along y")
       ->check(CLI::Range(3, 100000))
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "Timed steps")
@@ -38,40 +165,17 @@ void add_bench_command(CLI::App& app, Action& run) {
   cmd->add_option("--warmup", o->warmup, "Untimed steps before timing")
       ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the initial velocities")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "bonded_sheet: seed of the initial velocities")
+      ->capture_default_str();
+  cmd->add_option("--state", o->state,
+                  "cone: checkpoint of the mid-breaking state, read if it exists, else made "
+                  "(minutes) and written there; without it the state is made each time");
+  cmd->add_option("--start-time", o->start_time,
+                  "cone: simulated time of the mid-breaking state [s]")
+      ->check(CLI::Range(0.0, 8.0))
+      ->capture_default_str();
   cmd->callback([o, &run] {
-    run = [o] {
-      BenchSheetSpec spec{o->nx, o->ny, o->seed, o->threads};
-      auto sim = make_bench_sheet(spec);
-      for (int s = 0; s < o->warmup; ++s) sim->step();
-      const auto builds0 = sim->neighbors.builds();
-      sim->profile = true;  // 14 clock reads a step: well under 0.1 % of a step of this sheet
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int s = 0; s < o->steps; ++s) sim->step();
-      const auto t1 = std::chrono::steady_clock::now();
-      const double sec = std::chrono::duration<double>(t1 - t0).count();
-      const double n = static_cast<double>(sim->particles.size());
-      nlohmann::ordered_json j;
-      j["version"] = icedem::version;
-      j["workload"] = "bonded_sheet";
-      j["particles"] = sim->particles.size();
-      j["bonds"] = sim->bonds.size();
-      j["intact_bonds"] = sim->bonds.intact_count();
-      j["contact_pairs"] = sim->neighbors.size();
-      j["steps"] = o->steps;
-      j["warmup_steps"] = o->warmup;
-      j["threads"] = team_size(o->threads);
-      j["cores"] = std::thread::hardware_concurrency();
-      j["time_step_s"] = sim->dt();
-      j["neighbor_rebuilds"] = sim->neighbors.builds() - builds0;
-      j["seconds"] = sec;
-      j["particle_steps_per_s"] = n * o->steps / sec;
-      j["state_hash"] = fmt::format("{:016x}", sim->state_hash());
-      j["profile"] = stage_profile_json(sim->stage_times, sim->particles.size());
-      j["memory"] = memory_json(*sim);
-      std::cout << j.dump() << "\n";
-      return 0;
-    };
+    run = [o] { return o->workload == "cone" ? bench_cone(*o) : bench_sheet(*o); };
   });
 }
 
