@@ -94,8 +94,7 @@ int bench_cone(const BenchOpts& o) {
     try {
       (void)load_checkpoint(state, sim);
     } catch (const CheckpointError& e) {
-      std::cerr << "icedem bench: " << e.what()
-                << "\n(delete it, and the state is made again)\n";
+      std::cerr << "icedem bench: " << e.what() << "\n(delete it, and the state is made again)\n";
       return 2;
     }
     if (std::fabs(sim.time() - o.start_time) > 0.5 * sim.dt()) {
