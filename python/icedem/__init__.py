@@ -232,8 +232,10 @@ def mean_interval(values, level: float = 0.95) -> dict:
 
 def run_statistic(analysis: Mapping[str, Any], key: str) -> float:
     """One statistic of a run's analysis for an ensemble, as ``icedem ensemble`` reads it: NaN
-    (left out of the mean) for the median interval of a run with fewer than two peaks, where
-    analysis.json holds 0."""
+    (left out of the mean) for the mean peak of a run with no peak and the median interval of a
+    run with fewer than two, where analysis.json holds 0."""
+    if key == "mean_peak_force_N" and analysis.get("peak_count", 0) < 1:
+        return math.nan
     if key == "median_peak_interval_s" and analysis.get("peak_count", 0) < 2:
         return math.nan
     value = analysis.get(key)

@@ -1,6 +1,7 @@
 """Runs into folders as the command line makes them, their analysis, report and resume, Ctrl-C
 with a checkpoint, and the bending calibration."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -129,6 +130,18 @@ def test_report(tmp_path):
     index = icedem.report(out)
     assert index == os.fspath(out / "report" / "index.html")
     assert "<html" in (out / "report" / "index.html").read_text().lower()
+
+
+def test_run_statistic_leaves_out_what_too_few_peaks_do_not_have():
+    none = {"peak_count": 0, "mean_peak_force_N": 0.0, "median_peak_interval_s": 0.0,
+            "max_force_N": 12.5}
+    assert math.isnan(icedem.run_statistic(none, "mean_peak_force_N"))
+    assert math.isnan(icedem.run_statistic(none, "median_peak_interval_s"))
+    assert icedem.run_statistic(none, "max_force_N") == 12.5
+    assert icedem.run_statistic(none, "peak_count") == 0.0
+    one = dict(none, peak_count=1, mean_peak_force_N=40.0)
+    assert icedem.run_statistic(one, "mean_peak_force_N") == 40.0
+    assert math.isnan(icedem.run_statistic(one, "median_peak_interval_s"))
 
 
 def test_bond_strength_equals_the_command():

@@ -1,5 +1,6 @@
 // The ensemble's statistics (run/ensemble.hpp) from run folders written here: the completed runs
-// only, a run with fewer than two peaks has no interval, Student's t interval of the mean.
+// only, a run with no peak has no mean peak and one with fewer than two no interval, Student's t
+// interval of the mean.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,6 +37,31 @@ void completed_run(const std::filesystem::path& dir, double max, double mean_pea
         "time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n"
         "1.0,3,2,2," +
             std::to_string(breaking) + "\n2.0,2,1,0,\n");
+}
+
+TEST(EnsembleStatistics, ARunWithoutPeaksHasNoMeanPeak) {
+  testing::TempDir tmp;
+  Ensemble e;
+  e.out = tmp.path();
+  e.scenario_file = "s.toml";
+  for (int seed : {1, 2, 3}) {
+    EnsembleRun r;
+    r.seed = seed;
+    r.name = "run-00" + std::to_string(seed);
+    e.runs.push_back(r);
+  }
+  completed_run(tmp.path() / "run-001", 100.0, 50.0, {40, 60}, 0.2);
+  completed_run(tmp.path() / "run-002", 20.0, 0.0, {}, 0.3);  // the analysis writes 0
+  completed_run(tmp.path() / "run-003", 110.0, 70.0, {70}, 0.4);
+  write_ensemble_statistics(e);
+  std::ifstream in(tmp.path() / "ensemble.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& mp = j["statistics"]["mean_peak_force_N"];
+  EXPECT_EQ(mp["n"], 2);
+  EXPECT_DOUBLE_EQ(mp["mean"].get<double>(), 60.0);  // not (50 + 0 + 70) / 3
+  EXPECT_EQ(j["statistics"]["peak_count"]["n"], 3);  // the count itself is 0, not missing
+  EXPECT_EQ(j["statistics"]["max_force_N"]["n"], 3);
+  EXPECT_EQ(j["statistics"]["median_peak_interval_s"]["n"], 1);
 }
 
 TEST(EnsembleStatistics, OverTheCompletedRunsWithStudentsInterval) {

@@ -158,9 +158,9 @@ RunStatistics read_run_statistics(const fs::path& dir) {
   if (fs::exists(dir / "analysis.json")) {
     const nlohmann::json a = read_json_file(dir / "analysis.json");
     r.max_force = number_at(a, "max_force_N");
-    r.mean_peak = number_at(a, "mean_peak_force_N");
     r.peak_count = number_at(a, "peak_count");
-    // fewer than two peaks have no interval (the analysis writes 0)
+    // no peak has no mean, fewer than two no interval (the analysis writes 0 for both)
+    if (r.peak_count >= 1) r.mean_peak = number_at(a, "mean_peak_force_N");
     if (r.peak_count >= 2) r.median_interval = number_at(a, "median_peak_interval_s");
     r.dominant_frequency = number_at(a, "dominant_frequency_Hz");
     if (a.contains("breaking_length"))
