@@ -69,7 +69,8 @@ std::string plate_lines(const Model& m, const Scenario& s) {
                        *m.plate_rigidity, which, length(*m.plate_rigidity));
   } else {
     out += random ? "# plate rigidity of the sheet: measured only for one random layer of size "
-                    "dispersion 0 to 0.2 (tools/isotropy.py, docs/models.md)\n"
+                    "dispersion 0 to 0.2 with bond Ks = Kn / 10, contact Kn = bond Kn and "
+                    "radius multiplier 1 (tools/isotropy.py, docs/models.md)\n"
                   : fmt::format(
                         "# plate rigidity of the sheet: no lattice theory for {} {} "
                         "layers\n",

@@ -115,6 +115,11 @@ TEST(PlateRigidity, OneRandomLayerIsTheMeasuredShareOfTheSquareLattice) {
   const ParallelBondLaw stiff{2 * kKn, 2 * kKs, 0.6e6, 0.6e6, 0.0};
   EXPECT_NEAR(*lattice_plate_rigidity(Packing::random, 1, 0.2, d, stiff, 2 * kKn, 1.0),
               2.0 * s2 * square, 1e-9 * square);
+  // not measured: other stiffness ratios or bond discs
+  const ParallelBondLaw stiff_shear{kKn, 2 * kKs, 0.6e6, 0.6e6, 0.0};
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, stiff_shear, kKn, 1.0));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, bond, 2 * kKn, 1.0));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, bond, kKn, 0.8));
   // not measured: several random layers, a dispersion beyond 0.2
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 2, 0.0, d / 2, bond, kKn, 1.0));
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.3, d, bond, kKn, 1.0));

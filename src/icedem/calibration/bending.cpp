@@ -103,8 +103,14 @@ std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double
                                              double d, const ParallelBondLaw& bond,
                                              double contact_kn, double radius_multiplier) {
   if (packing == Packing::random) {
+    // measured with Table 2's stiffnesses and full-size bond discs: the random layer's twist and
+    // shear, which the square beam along its rows hardly uses, depend on Ks / Kn, and its
+    // compressed side on the contact's Kn
+    const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); };
+    const bool measured =
+        same(bond.ks, 0.1 * bond.kn) && same(contact_kn, bond.kn) && same(radius_multiplier, 1.0);
     const std::optional<double> ratio = random_over_square_rigidity(size_dispersion);
-    if (layers != 1 || !ratio) return std::nullopt;
+    if (layers != 1 || !ratio || !measured) return std::nullopt;
     return *ratio *
            *lattice_plate_rigidity(Packing::square, 1, 0.0, d, bond, contact_kn, radius_multiplier);
   }

@@ -48,8 +48,9 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double diameter, dou
 // diameter d. Square packing, bending along the rows: the beam theory's EI above for one row,
 // divided by D (k_b = Kn Rb^2 / 4 for one layer). Hexagonal packing, one layer: the isotropic
 // (2 / sqrt 3)(9/8 k_b + 3/8 k_t), k_t = Ks Rb^2 / 2 (docs/models.md). Random packing, one layer
-// of size dispersion 0 to 0.2: no theory, but measured (random_over_square_rigidity). Otherwise
-// nullopt.
+// of size dispersion 0 to 0.2 with the measurement's stiffness ratios (bond Ks = Kn / 10, contact
+// Kn = bond Kn, radius multiplier 1): no theory, but measured (random_over_square_rigidity).
+// Otherwise nullopt.
 std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double size_dispersion,
                                              double d, const ParallelBondLaw& bond,
                                              double contact_kn, double radius_multiplier);
@@ -58,7 +59,7 @@ std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double
 // bonds, measured by tools/isotropy.py (docs/models.md: 15 seeds at each of 0, 45 and 90 degrees,
 // Table 2's stiffnesses, D = h = 32.03 mm) at size dispersion 0 and 0.2, and linear between;
 // nullopt outside [0, 0.2]. Both rigidities are linear in the stiffnesses and the same function
-// of D, so the ratio carries to other bonds and diameters with Table 2's Ks / Kn.
+// of D, so the ratio carries to other bonds and diameters with Table 2's stiffness ratios.
 std::optional<double> random_over_square_rigidity(double size_dispersion);
 
 // A beam sawn from a sheet: a sheet of beam's packing (and seed) large enough for the beam's

@@ -168,8 +168,9 @@ Model build_model(const Scenario& s, int threads) {
       throw s.error("water.plate_added_mass",
                     s.run.gravity > 0.0
                         ? "no plate rigidity is known for this sheet (square packing, one "
-                          "hexagonal layer, or one random layer of size dispersion 0 to 0.2), "
-                          "so its characteristic length is not either"
+                          "hexagonal layer, or one random layer of size dispersion 0 to 0.2 "
+                          "with bond Ks = Kn / 10, contact Kn = bond Kn and radius multiplier "
+                          "1, as measured), so its characteristic length is not either"
                         : "needs gravity (run.gravity > 0): the characteristic length "
                           "(D_p / (rho_w g))^(1/4) is infinite without it");
     }
