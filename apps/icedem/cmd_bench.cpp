@@ -97,7 +97,7 @@ int bench_cone(const BenchOpts& o) {
       std::cerr << "icedem bench: " << e.what() << "\n(delete it, and the state is made again)\n";
       return 2;
     }
-    if (std::fabs(sim.time() - o.start_time) > 0.5 * sim.dt()) {
+    if (sim.step_count() != static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()))) {
       std::cerr << fmt::format(
           "icedem bench: {} holds the state at t = {:g} s, not at --start-time {:g} s: delete "
           "it or give its time\n",
@@ -105,6 +105,15 @@ int bench_cone(const BenchOpts& o) {
       return 2;
     }
   } else {
+    // a state that could not be kept should fail now, not after minutes of making it
+    if (!o.state.empty()) {
+      const std::filesystem::path dir = state.has_parent_path() ? state.parent_path() : ".";
+      if (!std::filesystem::is_directory(dir)) {
+        std::cerr << fmt::format("icedem bench: --state {}: folder '{}' does not exist\n", o.state,
+                                 dir.string());
+        return 2;
+      }
+    }
     // to the middle of the breaking: the cone meets the edge at once and breaks bonds from
     // about 0.1 s on; the analysis leaves out the first second
     const auto t0 = std::chrono::steady_clock::now();

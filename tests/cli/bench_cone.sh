@@ -38,5 +38,7 @@ echo junk > "$work/junk.ckpt"
 "$icedem" bench --workload cone --start-time 0.02 --steps 5 --state "$work/junk.ckpt" 2> "$work/e2"
 [ $? -eq 2 ] || fail "a junk state: exit code"
 grep -q "junk.ckpt" "$work/e2" || fail "the junk file is not named: $(cat "$work/e2")"
+"$icedem" bench --workload cone --start-time 0.02 --state "$work/no/such/folder/s.ckpt" 2> "$work/e3"
+[ $? -eq 2 ] && grep -q "does not exist" "$work/e3" || fail "a state in a missing folder: $(cat "$work/e3")"
 "$icedem" bench --workload plate 2> /dev/null; [ $? -eq 2 ] || fail "an unknown workload: exit 2"
 echo PASS
