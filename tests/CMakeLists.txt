@@ -162,8 +162,9 @@ add_output_test(cli.set_before_and_after_the_scenario "length = 0\\.5[^#]*width 
 add_output_test(cli.analyze "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
+find_python_with(ICEDEM_TOML_PYTHON "import tomllib" "tomllib (Python 3.11 or later)")
 add_output_test(cli.failure_map "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/failure_map.sh
-         $<TARGET_FILE:icedem> ${tiny_cone} ${Python3_EXECUTABLE}
+         $<TARGET_FILE:icedem> ${tiny_cone} ${ICEDEM_TOML_PYTHON}
          ${PROJECT_SOURCE_DIR}/tools/failure_map.py ${CMAKE_CURRENT_BINARY_DIR}/cli-failure-map)
 add_output_test(cli.compare_ensembles "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_ensembles.sh
          ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/compare_ensembles.py

@@ -8,7 +8,9 @@ and differ when it does not; with fewer than two runs on either side nothing can
 usage: tools/compare_ensembles.py ENSEMBLE_A ENSEMBLE_B [--only KEY,KEY] [--out FILE.json]
 ENSEMBLE_* is an ensemble folder or its ensemble.json. Prints a Markdown table; with --only,
 exits 1 when any of those statistics differ (or cannot be compared), 0 otherwise (a check that
-a change, e.g. the time step halved, leaves them alone within what the ensembles can tell)."""
+a change, e.g. the time step halved, leaves them alone within what the ensembles can tell: few or
+scattered runs give wide intervals, which agree easily, so read the half-widths too). An
+ensemble that is not finished is refused."""
 import argparse
 import json
 import math
@@ -70,8 +72,8 @@ def welch(a_values, b_values):
         return {"difference": mb - ma, "half_width": None, "df": None}
     va = sum((v - ma) ** 2 for v in a_values) / (na - 1) / na
     vb = sum((v - mb) ** 2 for v in b_values) / (nb - 1) / nb
-    if va + vb == 0.0:
-        return {"difference": mb - ma, "half_width": 0.0, "df": math.inf}
+    if va + vb == 0.0:  # no scatter on either side: df is infinite (written as null)
+        return {"difference": mb - ma, "half_width": 0.0, "df": None}
     df = (va + vb) ** 2 / (va ** 2 / (na - 1) + vb ** 2 / (nb - 1))
     return {"difference": mb - ma, "half_width": t975(df) * math.sqrt(va + vb), "df": df}
 
@@ -84,8 +86,9 @@ def load(path):
         j = json.loads(p.read_text())
     except (OSError, json.JSONDecodeError) as e:
         sys.exit(f"{p}: {e}")
-    if "statistics" not in j:
-        sys.exit(f"{p}: no statistics (is the ensemble finished? status {j.get('status')!r})")
+    if "statistics" not in j or j.get("status") != "completed":
+        sys.exit(f"{p}: the ensemble is not finished (status {j.get('status')!r}): finish it "
+                 "with icedem ensemble --resume")
     return p, j
 
 
@@ -136,7 +139,7 @@ def main():
               f"({r['n_b']}) | {r['difference']:+.4g} +- {hw} | {r['verdict']} |")
     if args.out:
         pathlib.Path(args.out).write_text(json.dumps(
-            {"a": str(pa), "b": str(pb), "rows": rows}, indent=2, default=str) + "\n")
+            {"a": str(pa), "b": str(pb), "rows": rows}, indent=2) + "\n")
     if keys:
         bad = [r["statistic"] for r in rows if r["verdict"] != "agree"]
         print("PASS" if not bad else f"FAIL: {', '.join(bad)}")

@@ -3,7 +3,7 @@
 breaking events (breaking.csv) and the selected peaks (peaks.csv) of finished runs.
 
 For each run, and over the runs of an ensemble (mean and 95 % Student-t interval of the runs'
-values):
+values), from analysis.start_time on (where the analysed record and its peaks start):
 - broken bonds by their horizontal distance d from the structure's waterline surface at the
   moment of the break (r - D_w / 2, r from the structure's axis): at the contact (d < 2 D: the
   first rows), near (2 D to l_c / 2), at plate-bending range (l_c / 2 to 1.5 l_c) and beyond;
@@ -65,45 +65,54 @@ def run_folders(folder):
 
 def analyse_run(run):
     sc = tomllib.loads((run / "scenario.resolved.toml").read_text())
-    st = sc["structure"]
-    if "waterline_diameter" not in st:
-        sys.exit(f"{run}: the structure has no waterline diameter (a cone or a cylinder has)")
-    radius = 0.5 * st["waterline_diameter"]
+    st = sc.get("structure", {})
+    if "kind" not in st:  # [structure.NAME] tables: several structures
+        sys.exit(f"{run}: the map needs a single [structure] (this run has "
+                 f"{len(st)} named ones)")
+    diameter = st.get("waterline_diameter", st.get("diameter"))  # a cone's, a cylinder's
+    if diameter is None:
+        sys.exit(f"{run}: the structure ({st['kind']}) has no waterline circle (a cone or a "
+                 "cylinder has)")
+    radius = 0.5 * diameter
     x0 = st["position"]
     direction = st.get("direction", [1.0, 0.0, 0.0])
     speed = st.get("velocity", 0.0)
     d = sc["ice"]["particle_diameter"]
     water = sc.get("water", {}).get("level", 0.0)
+    start = sc.get("analysis", {}).get("start_time", 0.0)  # the peaks' record starts there too
     analysis = json.loads((run / "analysis.json").read_text())
     bl = analysis.get("breaking_length", {})
     lc = bl.get("sheet_characteristic_length_m") or bl.get("ice_characteristic_length_m")
     if not lc:
         sys.exit(f"{run}: analysis.json gives no characteristic length")
-    edges = [2.0 * d, 0.5 * lc, 1.5 * lc]
+    edges = [2.0 * d, 0.5 * lc, 1.5 * lc]  # (near is empty where 2 D >= l_c / 2)
     names = ["contact (< 2 D)", "near (2 D - l_c/2)", "bending (l_c/2 - 1.5 l_c)",
              "far (> 1.5 l_c)"]
     counts = [0, 0, 0, 0]
     ridden = pushed = 0
-    breaks = read_csv(run / "breaks.csv")
+    norm = math.hypot(direction[0], direction[1], direction[2]) or 1.0
+    breaks = [b for b in read_csv(run / "breaks.csv") if float(b["time_s"]) >= start]
     for b in breaks:
         t = float(b["time_s"])
-        cx = x0[0] + direction[0] * speed * t
-        cy = x0[1] + direction[1] * speed * t
+        cx = x0[0] + direction[0] / norm * speed * t
+        cy = x0[1] + direction[1] / norm * speed * t
         dist = math.hypot(float(b["x_m"]) - cx, float(b["y_m"]) - cy) - radius
-        k = sum(dist >= e for e in edges)
+        k = 0 if dist < edges[0] else 1 if dist < edges[1] else 2 if dist < edges[2] else 3
         counts[k] += 1
         z = float(b["z_m"]) - water
         ridden += z > 0.5 * d
         pushed += z < -1.5 * d
     n = len(breaks)
-    out = {"run": str(run), "characteristic_length_m": lc, "broken_bonds": n,
+    out = {"run": str(run), "characteristic_length_m": lc, "from_time_s": start,
+           "broken_bonds": n,
            "zones": names, "zone_edges_m": edges,
            "broken_bond_fraction": [c / n if n else None for c in counts],
            "ridden_up_fraction": ridden / n if n else None,
            "pushed_down_fraction": pushed / n if n else None}
     # an event whose crack has no break in front of the structure has no length (left out)
     events = [(float(e["time_s"]), int(e["piece_particles"]), float(e["breaking_length_m"]))
-              for e in read_csv(run / "breaking.csv") if e["breaking_length_m"]]
+              for e in read_csv(run / "breaking.csv")
+              if e["breaking_length_m"] and float(e["time_s"]) >= start]
     out["events"] = len(events)
     pieces = sorted(p for _, p, _ in events)
     out["median_piece_particles"] = (0.5 * (pieces[(len(pieces) - 1) // 2] +

@@ -34,4 +34,7 @@ grep -q "^PASS" "$work/ac.md" || fail "no PASS line"
 grep -q "^FAIL: max_force_N" "$work/ab2.md" || fail "no FAIL line"
 "$python" "$tool" "$work/a" "$work/c" --only mean_peak_force_N,peak_count > "$work/ac2.md" &&
   fail "a statistic that is not there must fail the check"
+mkdir -p "$work/d" && echo '{"status": "running"}' > "$work/d/ensemble.json"
+"$python" "$tool" "$work/a" "$work/d" > /dev/null 2> "$work/d.err" && fail "an unfinished ensemble was compared"
+grep -q "not finished" "$work/d.err" || fail "no message for the unfinished ensemble: $(cat "$work/d.err")"
 echo PASS

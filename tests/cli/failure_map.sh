@@ -17,7 +17,6 @@ one = json.load(open(w + "/one.json"))[0]
 r = one["runs"][0]
 breaks = list(csv.DictReader(open(w + "/ens/run-001/breaks.csv")))
 assert r["broken_bonds"] == len(breaks) > 0, r["broken_bonds"]
-assert abs(sum(r["broken_bond_fraction"]) - 1.0) < 1e-12, r["broken_bond_fraction"]
 peaks = list(csv.DictReader(open(w + "/ens/run-001/peaks.csv")))
 assert r["peaks"] == len(peaks) > 0
 assert r["peaks_ended_short"] + r["peaks_ended_long"] + r["peaks_ended_none"] == len(peaks)
@@ -29,5 +28,57 @@ assert r["characteristic_length_m"] == a["breaking_length"]["sheet_characteristi
 ens = json.load(open(w + "/ens/failure-map.json"))[0]
 assert ens["statistics"]["broken_bonds"]["mean"] == len(breaks)
 assert ens["statistics"]["broken_bonds"]["n"] == 1
+PY
+# a made-up run with breaks at known places: the cone (waterline radius 0.3 m) starts with its
+# axis at x = -0.3 m and moves +x at 0.2 m/s; l_c = 0.4 m, D = 32 mm, the record from 0.5 s
+syn="$work/synthetic"
+mkdir -p "$syn"
+cat > "$syn/scenario.resolved.toml" <<'TOML'
+[ice]
+particle_diameter = 0.032
+[structure]
+kind = "cone"
+waterline_diameter = 0.6
+position = [-0.3, 0.0, 0.0]
+direction = [2.0, 0.0, 0.0]
+velocity = 0.2
+[water]
+level = 0.0
+[analysis]
+start_time = 0.5
+TOML
+echo '{"breaking_length": {"sheet_characteristic_length_m": 0.4}}' > "$syn/analysis.json"
+cat > "$syn/breaks.csv" <<'CSV'
+time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa,bending_sigma_Pa
+0.1,1,0,0,1,tension,0.25,0,0,1,1,1
+1.0,2,1,0,1,tension,0.25,0,0,1,1,1
+1.0,2,2,0,1,tension,0.3,0,0,1,1,1
+1.0,2,3,0,1,tension,0.5,0,0,1,1,1
+1.0,2,4,0,1,tension,0.9,0,0,1,1,1
+1.0,2,5,0,1,tension,-0.1,0.4,0.05,1,1,1
+2.0,3,6,0,1,shear,0.1,-0.35,-0.06,1,1,1
+CSV
+cat > "$syn/breaking.csv" <<'CSV'
+time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m
+0.2,3,2,2,0.05
+1.05,5,3,2,0.1
+2.05,20,6,4,0.3
+3.0,4,2,0,
+CSV
+printf 'time_s,force_N,interval_s\n1.0,10,\n2.0,30,1.0\n2.9,50,0.9\n' > "$syn/peaks.csv"
+"$python" "$tool" "$syn" --out "$work/syn.json" > /dev/null || fail "tool on the made-up run"
+"$python" - "$work" <<'PY' || fail "made-up run"
+import json, sys
+r = json.load(open(sys.argv[1] + "/syn.json"))[0]["runs"][0]
+# 6 breaks from 0.5 s on: at the contact 2 (0.05 m ahead; 0.05 m beside the cone at 2 s), near 2
+# (0.1 m ahead; 0.1 m beside), at bending range 1 (0.3 m), far 1 (0.7 m)
+assert r["broken_bonds"] == 6, r
+assert r["broken_bond_fraction"] == [2 / 6, 2 / 6, 1 / 6, 1 / 6], r["broken_bond_fraction"]
+assert r["ridden_up_fraction"] == 1 / 6 and r["pushed_down_fraction"] == 1 / 6, r
+# events from 0.5 s on with a length: 0.1 m (short) and 0.3 m (long, >= l_c / 2)
+assert r["events"] == 2 and r["long_event_fraction"] == 0.5 and r["median_piece_particles"] == 12.5
+assert (r["peaks_ended_short"], r["peaks_ended_long"], r["peaks_ended_none"]) == (1, 1, 1), r
+assert (r["mean_peak_ended_short_N"], r["mean_peak_ended_long_N"],
+        r["mean_peak_ended_none_N"]) == (10, 30, 50), r
 PY
 echo PASS

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # An ensemble of the shortened HSVA test 1010 case (tools/hsva-short.sh), seeds 1..RUNS, into
 # OUT_DIR for the validation targets; extra arguments go to `icedem ensemble` (e.g. --set ...).
-# An interrupted ensemble continues where it stopped.
+# An interrupted ensemble continues where it stopped, and a completed one is kept (it took hours):
+# delete OUT_DIR after a change of the code or the case.
 # usage: hsva_ensemble.sh ICEDEM SOURCE_DIR OUT_DIR RUNS [ENSEMBLE_ARGS...]
 set -eu
 icedem=$1 src=$2 out=$3 runs=$4
