@@ -28,10 +28,9 @@ import pathlib
 import sys
 import tomllib
 
-# t_0.975 for 1..30 degrees of freedom
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from compare_ensembles import t975  # noqa: E402  (the Student-t quantile, beside this script)
+
 # a peak is ended by the first breaking event in [t_peak - BEFORE, t_peak + AFTER] [s]
 BEFORE, AFTER = 0.02, 0.2
 
@@ -46,7 +45,7 @@ def stats(values):
         return {"n": 1, "mean": mean, "ci95_half_width": None}
     sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
     return {"n": n, "mean": mean, "sd": sd,
-            "ci95_half_width": T975[min(n - 1, 30) - 1] * sd / math.sqrt(n)}
+            "ci95_half_width": t975(n - 1) * sd / math.sqrt(n)}
 
 
 def read_csv(path):

@@ -225,21 +225,18 @@ TEST(SolidIce, PlateAddedMassActsOnTheVerticalOnly) {
   }
 }
 
+namespace {
+// A small solid-ice sheet of one 32 mm layer with the plate added mass on; `ice` adds keys to
+// [ice].
+std::string plate_scenario(double length, double width, const std::string& ice = "") {
+  return "[ice]\nlength = " + std::to_string(length) + "\nwidth = " + std::to_string(width) +
+         "\nthickness = 0.032\nparticle_diameter = 0.032\nmass_model = \"solid\"\n" + ice +
+         "[bond]\nstrength = 1e5\n[water]\nplate_added_mass = true\n[run]\nduration = 0.01\n";
+}
+}  // namespace
+
 TEST(SolidIce, ScenarioSetsThePlateAddedMassFromTheCharacteristicLength) {
-  const std::string text = R"([ice]
-length = 0.3
-width = 0.2
-thickness = 0.032
-particle_diameter = 0.032
-mass_model = "solid"
-[bond]
-strength = 1e5
-[water]
-plate_added_mass = true
-[run]
-duration = 0.01
-)";
-  const Model m = build_model(parse_scenario(text, "plate.toml"));
+  const Model m = build_model(parse_scenario(plate_scenario(0.3, 0.2), "plate.toml"));
   ASSERT_TRUE(m.characteristic_length.has_value());
   // rho_w l_c per unit area, shared over the draft rho_i / rho_w h
   EXPECT_NEAR(m.sim->params().water.plate_added_mass,
@@ -253,21 +250,8 @@ duration = 0.01
 }
 
 TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
-  const std::string base = R"([ice]
-length = 0.4
-width = 0.3
-thickness = 0.032
-particle_diameter = 0.032
-packing = "random"
-mass_model = "solid"
-[bond]
-strength = 1e5
-[water]
-plate_added_mass = true
-[run]
-duration = 0.01
-)";
-  const Model m = build_model(parse_scenario(base, "plate.toml"));
+  const Model m =
+      build_model(parse_scenario(plate_scenario(0.4, 0.3, "packing = \"random\"\n"), "plate.toml"));
   ASSERT_TRUE(m.plate_rigidity.has_value());
   const double k_b = 0.25 * 2.5e6 * 0.016 * 0.016;
   EXPECT_NEAR(*m.plate_rigidity, *random_over_square_rigidity(0.0) * k_b, 1e-9);
@@ -275,8 +259,8 @@ duration = 0.01
   EXPECT_NEAR(m.sim->params().water.plate_added_mass,
               *m.characteristic_length / (920.0 / 1000.0 * 0.032), 1e-12);
   // a dispersion the bending tests did not measure has no rigidity: the option is refused
-  std::string wide = base;
-  wide.replace(wide.find("mass_model"), 0, "size_dispersion = 0.3\n");
+  const std::string wide =
+      plate_scenario(0.4, 0.3, "packing = \"random\"\nsize_dispersion = 0.3\n");
   try {
     (void)build_model(parse_scenario(wide, "plate.toml"));
     ADD_FAILURE() << "a random sheet of dispersion 0.3 took the plate added mass";
