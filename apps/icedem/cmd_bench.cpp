@@ -88,6 +88,8 @@ int bench_cone(const BenchOpts& o) {
   Model m = build_model(s, o.threads);
   Simulation& sim = *m.sim;
   const std::filesystem::path state = o.state;
+  // the state is the one after this many steps of the case's own time step
+  const auto state_steps = static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()));
   bool made = false;
   double making_s = 0.0;
   if (!o.state.empty() && std::filesystem::exists(state)) {
@@ -97,7 +99,7 @@ int bench_cone(const BenchOpts& o) {
       std::cerr << "icedem bench: " << e.what() << "\n(delete it, and the state is made again)\n";
       return 2;
     }
-    if (sim.step_count() != static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()))) {
+    if (sim.step_count() != state_steps) {
       std::cerr << fmt::format(
           "icedem bench: {} holds the state at t = {:g} s, not at --start-time {:g} s: delete "
           "it or give its time\n",
@@ -117,9 +119,8 @@ int bench_cone(const BenchOpts& o) {
     // to the middle of the breaking: the cone meets the edge at once and breaks bonds from
     // about 0.1 s on; the analysis leaves out the first second
     const auto t0 = std::chrono::steady_clock::now();
-    const auto steps = static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()));
-    const std::uint64_t tenth = std::max<std::uint64_t>(1, steps / 10);
-    for (std::uint64_t k = 0; k < steps; ++k) {
+    const std::uint64_t tenth = std::max<std::uint64_t>(1, state_steps / 10);
+    for (std::uint64_t k = 0; k < state_steps; ++k) {
       sim.step();
       if ((k + 1) % tenth == 0) {
         std::cerr << fmt::format(
@@ -131,13 +132,14 @@ int bench_cone(const BenchOpts& o) {
     made = true;
     if (!o.state.empty()) save_checkpoint(state, sim, "");
   }
-  const std::size_t broken0 = sim.bonds.size() - sim.bonds.intact_count();
+  const auto broken = [&sim] { return sim.bonds.size() - sim.bonds.intact_count(); };
+  const std::size_t broken0 = broken();
   const auto [sec, rebuilds] = time_steps(sim, o);
   nlohmann::ordered_json j = timing_json(sim, o, sec, rebuilds);
   j["scenario"] = "scenarios/hsva-1010.toml (built in), 3 m x 2.5 m (the shortened case)";
   j["start_time_s"] = o.start_time;
   j["broken_bonds_at_start"] = broken0;
-  j["bonds_broken_while_timed"] = sim.bonds.size() - sim.bonds.intact_count() - broken0;
+  j["bonds_broken_while_timed"] = broken() - broken0;
   j["state_file"] = o.state.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.state);
   j["state_made"] = made;
   if (made) j["state_making_seconds"] = making_s;
