@@ -55,6 +55,21 @@ SheetInfo make_random_sheet(const SheetSpec& spec, ParticleStore& ps) {
   layer.size_dispersion = spec.size_dispersion;
   layer.seed = spec.seed;
   const PlanarDiscs discs = random_layer(layer);  // throws for a sheet narrower than 2 D
+  // The discs are stored in strips 4 D wide along x, each strip by y: neighbours then lie close
+  // in memory, and the threads' shares of the particle range are compact regions of the sheet
+  // (in the generator's order they were scattered over the whole sheet, so the threads shared
+  // nearly every cache line of the particle arrays).
+  std::vector<std::size_t> order(discs.x.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  const auto strip = [&](std::size_t k) {
+    return static_cast<long>(std::floor((discs.x[k] - layer.rect.x0) / (4.0 * d)));
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const long sa = strip(a), sb = strip(b);
+    if (sa != sb) return sa < sb;
+    if (discs.y[a] != discs.y[b]) return discs.y[a] < discs.y[b];
+    return a < b;
+  });
   SheetInfo info;
   info.packing = Packing::random;
   info.first = static_cast<std::uint32_t>(ps.size());
@@ -65,7 +80,7 @@ SheetInfo make_random_sheet(const SheetSpec& spec, ParticleStore& ps) {
   info.per_layer = static_cast<std::uint32_t>(discs.x.size());
   std::mt19937_64 gen(spec.seed ^ 0x6a09e667f3bcc909ULL);  // the jitter's own stream
   for (int l = 0; l < info.layers; ++l) {
-    for (std::size_t k = 0; k < discs.x.size(); ++k) {
+    for (const std::size_t k : order) {
       Vec3 p{discs.x[k], discs.y[k], spec.origin.z + l * d};
       if (spec.position_jitter > 0.0) {
         p.x += spec.position_jitter * d * uniform_pm1(gen);
