@@ -30,6 +30,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
+find_package(xsimd CONFIG REQUIRED)  # the bond kernel's SIMD batches
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # CGAL (header-only, Debian's libcgal-dev) for the regular triangulation of random sheets, used
@@ -120,6 +121,9 @@ add_library(icedem_core STATIC
   src/icedem/run/report.cpp
 )
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+# xsimd's headers only: Debian's package config also names xtl (for complex batches), not needed
+target_include_directories(icedem_core PRIVATE
+                           $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
 if(ICEDEM_PYTHON)
   set_target_properties(icedem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into _core
 endif()
@@ -128,6 +132,9 @@ if(ICEDEM_NATIVE)
 endif()
 # sqrt without errno lets the compiler keep square roots inline and hoist loop invariants
 target_compile_options(icedem_core PRIVATE -fno-math-errno)
+# GCC 12 takes the "undefined" source vector of its AVX-512 intrinsics for an uninitialised one
+set_source_files_properties(src/icedem/engine/simulation.cpp PROPERTIES COMPILE_OPTIONS
+                            -Wno-maybe-uninitialized)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3
                       PRIVATE icedem_warnings ${ICEDEM_MPFR} ${ICEDEM_GMP})

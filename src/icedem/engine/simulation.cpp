@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <fmt/format.h>
+#include <xsimd/xsimd.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -182,29 +183,43 @@ inline void add_masked(Vec3& v, const Vec3& dv, std::uint8_t held, std::uint8_t 
 }  // namespace
 
 // Geometry and relative motion of a sphere pair at its contact point (the middle of the overlap,
-// or of the gap for a bond), shared by the bond and the contact loop.
+// or of the gap for a bond), shared by the bond and the contact loop. T is double, or a SIMD batch
+// of doubles (one pair per lane).
+template <class T>
 struct PairKinematics {
-  Vec3 n;          // unit normal from i to j
-  double overlap;  // r_i + r_j - distance [m] (negative: a gap)
-  Vec3 ci, cj;     // contact point relative to the centres of i and j [m]
-  Vec3 vrel;       // velocity of j's material point relative to i's there [m/s]
-  double spin;     // rate of rigid rotation of the pair about n [rad/s]
+  BasicVec3<T> n;       // unit normal from i to j
+  T overlap;            // r_i + r_j - distance [m] (negative: a gap)
+  BasicVec3<T> ci, cj;  // contact point relative to the centres of i and j [m]
+  BasicVec3<T> vrel;    // velocity of j's material point relative to i's there [m/s]
+  T spin;               // rate of rigid rotation of the pair about n [rad/s]
 };
 
-inline PairKinematics pair_kinematics(const ParticleStore& ps, std::uint32_t i, std::uint32_t j,
-                                      const Vec3& d, double dist) {
-  PairKinematics k;
+template <class T>
+inline PairKinematics<T> pair_kinematics(const BasicVec3<T>& d, const T& dist, const T& ri,
+                                         const T& rj, const BasicVec3<T>& vi,
+                                         const BasicVec3<T>& vj, const BasicVec3<T>& wi,
+                                         const BasicVec3<T>& wj) {
+  PairKinematics<T> k;
   k.n = d * (1.0 / dist);
-  k.overlap = ps.r[i] + ps.r[j] - dist;
-  k.ci = k.n * (ps.r[i] - 0.5 * k.overlap);
+  k.overlap = ri + rj - dist;
+  k.ci = k.n * (ri - 0.5 * k.overlap);
   k.cj = k.ci - d;
-  k.vrel = ps.v[j] + cross(ps.w[j], k.cj) - ps.v[i] - cross(ps.w[i], k.ci);
-  k.spin = 0.5 * dot(ps.w[i] + ps.w[j], k.n);
+  k.vrel = vj + cross(wj, k.cj) - vi - cross(wi, k.ci);
+  k.spin = 0.5 * dot(wi + wj, k.n);
   return k;
 }
 
+inline PairKinematics<double> pair_kinematics(const ParticleStore& ps, std::uint32_t i,
+                                              std::uint32_t j, const Vec3& d, double dist) {
+  return pair_kinematics(d, dist, ps.r[i], ps.r[j], ps.v[i], ps.v[j], ps.w[i], ps.w[j]);
+}
+
 // Square root of the effective mass 1 / (1/m_i + 1/m_j) (for the dashpots) [kg^0.5].
-inline double sqrt_reduced(double inv_a, double inv_b) { return 1.0 / std::sqrt(inv_a + inv_b); }
+template <class T>
+inline T sqrt_reduced(const T& inv_a, const T& inv_b) {
+  using std::sqrt;
+  return 1.0 / sqrt(inv_a + inv_b);
+}
 
 void Simulation::kick_drift() {
   ParticleStore& ps = particles;
@@ -240,6 +255,40 @@ void Simulation::kick() {
   if (bad) report_non_finite();
 }
 
+namespace {
+// The bond loop runs on SIMD batches of doubles, one bond per lane (xsimd; the width is the
+// build's: 8 with AVX-512, 2 with plain x86-64). Every bond is evaluated in a lane, also in the
+// last, partly filled block, so that its arithmetic does not depend on where the threads' shares
+// begin: the results are the same for any thread count.
+using Batch = xsimd::batch<double>;
+using Index = xsimd::batch<std::int64_t>;
+using BVec = BasicVec3<Batch>;
+constexpr std::size_t kLanes = Batch::size;
+static_assert(Index::size == kLanes);
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as arrays of doubles");
+
+// Component c of the Vec3s at the lanes' indices (idx3 holds 3 x index).
+inline BVec gather(const std::vector<Vec3>& a, const Index& idx3) {
+  const double* p = &a.data()->x;
+  return {Batch::gather(p, idx3), Batch::gather(p + 1, idx3), Batch::gather(p + 2, idx3)};
+}
+inline Batch gather(const std::vector<double>& a, const Index& idx) {
+  return Batch::gather(a.data(), idx);
+}
+
+// A block's values lane by lane, for the per-lane work (breaks, partial blocks, contacts).
+struct LaneValues {
+  alignas(64) double v[kLanes];
+  explicit LaneValues(const Batch& b) { b.store_aligned(v); }
+  double operator[](std::size_t l) const { return v[l]; }
+};
+struct LaneVecs {
+  LaneValues x, y, z;
+  explicit LaneVecs(const BVec& b) : x(b.x), y(b.y), z(b.z) {}
+  Vec3 operator[](std::size_t l) const { return {x[l], y[l], z[l]}; }
+};
+}  // namespace
+
 void Simulation::compute_bond_loads(double dt) {
   const ParticleStore& ps = particles;
   BondStore& bs = bonds;
@@ -248,54 +297,111 @@ void Simulation::compute_bond_loads(double dt) {
   const LinearContactLaw contact = params_.contact;
   const bool damped = law.zeta > 0.0 || contact.zeta > 0.0;
   const std::size_t nb = bs.size();
+  const std::size_t blocks = (nb + kLanes - 1) / kLanes;
   const double now = time_;
   const std::uint64_t step = step_;
   bool any_break = false;
 #pragma omp parallel for schedule(static) reduction(||           \
                                                     : any_break) \
     num_threads(team_) if (nb >= parallel_min_items())
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (bs.state[b] != BondState::intact) continue;
-    const std::uint32_t i = bs.i[b], j = bs.j[b];
-    const Vec3 d = ps.x[j] - ps.x[i];
-    const PairKinematics k = pair_kinematics(ps, i, j, d, norm(d));
-    const Vec3 dw = ps.w[j] - ps.w[i];
-    const double root_m = damped ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
-    const double root_i = law.zeta > 0.0 ? sqrt_reduced(ps.inv_i[i], ps.inv_i[j]) : 0.0;
-    BondElasticState s{bs.fn[b], bs.fs[b], bs.mn[b], bs.ms[b]};
-    const BondLoads loads =
-        law.update(k.n, k.vrel, dw, k.spin, bs.radius[b], root_m, root_i, dt, s);
-    BreakMode mode{};
-    BondStress st{};
-    if (law.fails(s, bs.radius[b], st, mode, bs.strength[b])) {
-      bs.state[b] = BondState::broken;
-      bs.fn[b] = 0.0;
-      bs.fs[b] = bs.ms[b] = Vec3{};
-      bs.mn[b] = 0.0;
-      bs.force_i[b] = bs.moment_i[b] = bs.moment_j[b] = Vec3{};
-      if (bs.pair[b] != NeighborList::no_pair) nl.bonded[bs.pair[b]] = 0;  // now a plain contact
-      thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
-          {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, ps.x[i] + k.ci,
-           st.sigma, st.tau, st.sigma_bending});
-      any_break = true;
-      continue;
-    }
-    bs.fn[b] = s.fn;
-    bs.fs[b] = s.fs;
-    bs.mn[b] = s.mn;
-    bs.ms[b] = s.ms;
-    Vec3 fj = loads.force_j;
-    // the contact spring acting in parallel with the bond (PFC linear parallel-bond model)
-    if (const std::uint32_t pair = bs.pair[b]; pair != NeighborList::no_pair) {
-      if (k.overlap > 0.0) {
-        fj += contact.force(k.n, k.overlap, k.vrel, k.spin, root_m, dt, nl.xi[pair]);
-      } else {
-        nl.xi[pair] = Vec3{};
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t b0 = blk * kLanes, lanes = std::min(kLanes, nb - b0);
+    // lanes past the last bond repeat it (evaluated, never stored)
+    alignas(64) std::int64_t bi[kLanes], i1[kLanes], j1[kLanes], i3[kLanes], j3[kLanes],
+        pair3[kLanes];
+    bool live[kLanes], has_pair[kLanes];
+    std::size_t n_live = 0, n_pair = 0, a_pair = 0;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t b = b0 + std::min(l, lanes - 1);
+      bi[l] = static_cast<std::int64_t>(b);
+      i1[l] = bs.i[b];
+      j1[l] = bs.j[b];
+      i3[l] = 3 * i1[l];
+      j3[l] = 3 * j1[l];
+      live[l] = l < lanes && bs.state[b] == BondState::intact;
+      has_pair[l] = live[l] && bs.pair[b] != NeighborList::no_pair;
+      n_live += live[l] ? 1 : 0;
+      if (has_pair[l]) {
+        a_pair = bs.pair[b];
+        ++n_pair;
       }
     }
-    bs.force_i[b] = -fj;
-    bs.moment_j[b] = loads.moment_j + cross(k.cj, fj);
-    bs.moment_i[b] = -loads.moment_j - cross(k.ci, fj);
+    if (n_live == 0) continue;
+    for (std::size_t l = 0; l < kLanes; ++l) {  // lanes without a pair read some lane's pair
+      const std::size_t b = static_cast<std::size_t>(bi[l]);
+      pair3[l] = 3 * static_cast<std::int64_t>(has_pair[l] ? bs.pair[b] : a_pair);
+    }
+    const Index bidx = Index::load_aligned(bi), iidx = Index::load_aligned(i1),
+                jidx = Index::load_aligned(j1), iidx3 = Index::load_aligned(i3),
+                jidx3 = Index::load_aligned(j3);
+    const BVec xi = gather(ps.x, iidx3), xj = gather(ps.x, jidx3);
+    const BVec wi = gather(ps.w, iidx3), wj = gather(ps.w, jidx3);
+    const BVec d = xj - xi;
+    const PairKinematics<Batch> k =
+        pair_kinematics(d, norm(d), gather(ps.r, iidx), gather(ps.r, jidx), gather(ps.v, iidx3),
+                        gather(ps.v, jidx3), wi, wj);
+    const BVec dw = wj - wi;
+    const Batch inv_mi = gather(ps.inv_m, iidx), inv_mj = gather(ps.inv_m, jidx);
+    const Batch root_m = damped ? sqrt_reduced(inv_mi, inv_mj) : Batch(0.0);
+    const Batch root_i =
+        law.zeta > 0.0 ? sqrt_reduced(gather(ps.inv_i, iidx), gather(ps.inv_i, jidx)) : Batch(0.0);
+    const Batch rb = gather(bs.radius, bidx);
+    BasicBondElasticState<Batch> s{gather(bs.fn, bidx), gather(bs.fs, 3 * bidx),
+                                   gather(bs.mn, bidx), gather(bs.ms, 3 * bidx)};
+    const BasicBondLoads<Batch> loads =
+        law.update(k.n, k.vrel, dw, k.spin, rb, root_m, root_i, dt, s);
+    // the cheap bounds of the failure check; a lane over them is checked exactly below
+    const Batch factor = gather(bs.strength, bidx);
+    const StressBounds<Batch> bound = ParallelBondLaw::stress_bounds(s, rb);
+    const LaneValues maybe_fails(
+        xsimd::select(bound.sigma < law.sigma_c * factor && bound.tau < law.tau_c * factor,
+                      Batch(0.0), Batch(1.0)));
+    BVec fj = loads.force_j;
+    // the contact spring acting in parallel with the bond (PFC linear parallel-bond model)
+    BVec xi_new{};
+    if (n_pair > 0) {
+      const Index pidx3 = Index::load_aligned(pair3);
+      BVec xi_c = gather(nl.xi, pidx3);
+      const auto touching = k.overlap > 0.0;
+      if (xsimd::any(touching)) {
+        const BVec fc = contact.force(k.n, k.overlap, k.vrel, k.spin, root_m, dt, xi_c);
+        fj += select(touching, fc, BVec{});
+        xi_new = select(touching, xi_c, BVec{});
+      }
+    }
+    const LaneValues fn(s.fn), mn(s.mn);
+    const LaneVecs fs(s.fs), ms(s.ms), force_i(-fj), moment_j(loads.moment_j + cross(k.cj, fj)),
+        moment_i(-loads.moment_j - cross(k.ci, fj)), xi_out(xi_new);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (!live[l]) continue;
+      const std::size_t b = b0 + l;
+      BondStress st{};
+      BreakMode mode{};
+      if (maybe_fails[l] != 0.0 &&
+          law.fails({fn[l], fs[l], mn[l], ms[l]}, bs.radius[b], st, mode, bs.strength[b])) {
+        const std::uint32_t i = bs.i[b], j = bs.j[b];
+        bs.state[b] = BondState::broken;
+        bs.fn[b] = 0.0;
+        bs.fs[b] = bs.ms[b] = Vec3{};
+        bs.mn[b] = 0.0;
+        bs.force_i[b] = bs.moment_i[b] = bs.moment_j[b] = Vec3{};
+        if (bs.pair[b] != NeighborList::no_pair) nl.bonded[bs.pair[b]] = 0;  // now a plain contact
+        const LaneVecs ci(k.ci);
+        thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())].push_back(
+            {now, step, static_cast<std::uint32_t>(b), ps.id[i], ps.id[j], mode, ps.x[i] + ci[l],
+             st.sigma, st.tau, st.sigma_bending});
+        any_break = true;
+        continue;
+      }
+      bs.fn[b] = fn[l];
+      bs.fs[b] = fs[l];
+      bs.mn[b] = mn[l];
+      bs.ms[b] = ms[l];
+      bs.force_i[b] = force_i[l];
+      bs.moment_j[b] = moment_j[l];
+      bs.moment_i[b] = moment_i[l];
+      if (has_pair[l]) nl.xi[bs.pair[b]] = xi_out[l];
+    }
   }
   if (any_break) {
     // thread-count independent order: by bond index
@@ -328,7 +434,7 @@ void Simulation::compute_contact_loads(double dt) {
       if (!(nl.xi[k] == Vec3{})) nl.xi[k] = Vec3{};
       continue;
     }
-    const PairKinematics pk = pair_kinematics(ps, i, j, d, std::sqrt(dist2));
+    const PairKinematics<double> pk = pair_kinematics(ps, i, j, d, std::sqrt(dist2));
     const double root_m = law.zeta > 0.0 ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
     const Vec3 fj = law.force(pk.n, pk.overlap, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;

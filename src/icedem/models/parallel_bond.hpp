@@ -5,22 +5,34 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "icedem/core/bonds.hpp"
 #include "icedem/math/vec3.hpp"
 
 namespace icedem {
 
-struct BondElasticState {
-  double fn;  // normal force, tension positive [N]
-  Vec3 fs;    // shear force on j [N]
-  double mn;  // twisting moment on j [N m]
-  Vec3 ms;    // bending moment on j [N m]
+// T is double, or a SIMD batch of doubles (one bond per lane).
+template <class T>
+struct BasicBondElasticState {
+  T fn;             // normal force, tension positive [N]
+  BasicVec3<T> fs;  // shear force on j [N]
+  T mn;             // twisting moment on j [N m]
+  BasicVec3<T> ms;  // bending moment on j [N m]
 };
+using BondElasticState = BasicBondElasticState<double>;
 
-struct BondLoads {
-  Vec3 force_j;   // total force on j (i receives the opposite) [N]
-  Vec3 moment_j;  // bond moment on j, excluding the lever arm of force_j [N m]
+template <class T>
+struct BasicBondLoads {
+  BasicVec3<T> force_j;   // total force on j (i receives the opposite) [N]
+  BasicVec3<T> moment_j;  // bond moment on j, excluding the lever arm of force_j [N m]
+};
+using BondLoads = BasicBondLoads<double>;
+
+// Upper bounds of the peak tensile and shear stress (see ParallelBondLaw::fails).
+template <class T>
+struct StressBounds {
+  T sigma, tau;
 };
 
 // Peak stresses on the rim of the bond disc.
@@ -47,32 +59,37 @@ struct ParallelBondLaw {
   //  to i's [m/s]; dw: w_j - w_i [rad/s]; spin: rate of rigid rotation of the pair about n [rad/s];
   //  rb: disc radius [m]; root_m, root_i: square roots of the pair's effective mass [kg] and
   //  moment of inertia [kg m^2] (used by the dashpot only); dt: the step [s].
-  [[nodiscard]] BondLoads update(const Vec3& n, const Vec3& vrel, const Vec3& dw, double spin,
-                                 double rb, double root_m, double root_i, double dt,
-                                 BondElasticState& s) const {
-    const double k_bend = bending_stiffness(rb), k_twist = twisting_stiffness(rb);
+  template <class T>
+  [[nodiscard]] BasicBondLoads<T> update(const BasicVec3<T>& n, const BasicVec3<T>& vrel,
+                                         const BasicVec3<T>& dw,
+                                         const std::type_identity_t<T>& spin,
+                                         const std::type_identity_t<T>& rb,
+                                         const std::type_identity_t<T>& root_m,
+                                         const std::type_identity_t<T>& root_i, double dt,
+                                         BasicBondElasticState<T>& s) const {
+    const T k_bend = 0.25 * kn * rb * rb, k_twist = 0.5 * ks * rb * rb;  // as the two above
 
     // rotate the stored shear quantities with the pair and into the current contact plane
-    const double turn = spin * dt;
+    const T turn = spin * dt;
     s.fs = follow_contact_plane(s.fs, n, turn);
     s.ms = follow_contact_plane(s.ms, n, turn);
 
-    const double vn = dot(vrel, n);  // > 0 when separating
-    const Vec3 vt = vrel - vn * n;
-    const double wn = dot(dw, n);
-    const Vec3 ws = dw - wn * n;
+    const T vn = dot(vrel, n);  // > 0 when separating
+    const BasicVec3<T> vt = vrel - vn * n;
+    const T wn = dot(dw, n);
+    const BasicVec3<T> ws = dw - wn * n;
 
     s.fn += kn * vn * dt;        // dFn = kn_bar A dUn (tension positive)
     s.fs -= (ks * dt) * vt;      // dFs = -ks_bar A dUs
     s.mn -= k_twist * wn * dt;   // dMn = -ks_bar J dtheta_n
     s.ms -= (k_bend * dt) * ws;  // dMs = -kn_bar I dtheta_s
 
-    BondLoads out{-s.fn * n + s.fs, s.mn * n + s.ms};
+    BasicBondLoads<T> out{-s.fn * n + s.fs, s.mn * n + s.ms};
     if (zeta > 0.0) {
       // c = 2 zeta sqrt(m k) for each of the four modes; sqrt(k_bend) = sqrt(Kn) Rb / 2 and
       // sqrt(k_twist) = sqrt(Ks) Rb / sqrt(2)
       const double skn = std::sqrt(kn), sks = std::sqrt(ks);
-      const double cm = 2.0 * zeta * root_m, ci = 2.0 * zeta * root_i * rb;
+      const T cm = 2.0 * zeta * root_m, ci = 2.0 * zeta * root_i * rb;
       out.force_j -= cm * (skn * vn * n + sks * vt);
       out.moment_j -= ci * (sks * std::numbers::sqrt2 * 0.5 * wn * n + 0.5 * skn * ws);
     }
@@ -90,17 +107,26 @@ struct ParallelBondLaw {
             bending};
   }
 
+  // The cheap bounds of the failure check: |v| <= |vx| + |vy| + |vz|.
+  template <class T>
+  [[nodiscard]] static StressBounds<T> stress_bounds(const BasicBondElasticState<T>& s,
+                                                     const std::type_identity_t<T>& rb) {
+    using std::abs;
+    const T inv_r = 1.0 / rb;
+    const T inv_a = inv_r * inv_r * std::numbers::inv_pi;
+    auto l1 = [](const BasicVec3<T>& v) { return abs(v.x) + abs(v.y) + abs(v.z); };
+    return {s.fn * inv_a + 4.0 * inv_a * inv_r * l1(s.ms),
+            l1(s.fs) * inv_a + 2.0 * inv_a * inv_r * abs(s.mn)};
+  }
+
   // Failure criterion; returns true and the mode when either strength, scaled by the bond's
-  // strength factor (BondStore::strength), is reached. The cheap bound |v| <= |vx| + |vy| + |vz|
-  // rules out failure for most bonds without a square root.
+  // strength factor (BondStore::strength), is reached. The cheap bounds rule out failure for most
+  // bonds without a square root.
   [[nodiscard]] bool fails(const BondElasticState& s, double rb, BondStress& st, BreakMode& mode,
                            double factor = 1.0) const {
     const double sigma_c_b = sigma_c * factor, tau_c_b = tau_c * factor;  // exact for factor 1
-    const double inv_r = 1.0 / rb;
-    const double inv_a = inv_r * inv_r * std::numbers::inv_pi;
-    auto l1 = [](const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
-    const double sigma_bound = s.fn * inv_a + 4.0 * inv_a * inv_r * l1(s.ms);
-    const double tau_bound = l1(s.fs) * inv_a + 2.0 * inv_a * inv_r * std::fabs(s.mn);
+    const StressBounds<double> bound = stress_bounds(s, rb);
+    const double sigma_bound = bound.sigma, tau_bound = bound.tau;
     if (sigma_bound < sigma_c_b && tau_bound < tau_c_b) return false;
     st = stress(s, rb);
     const double rt = st.sigma / sigma_c_b, rs = st.tau / tau_c_b;
