@@ -6,6 +6,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -267,13 +268,98 @@ constexpr std::size_t kLanes = Batch::size;
 static_assert(Index::size == kLanes);
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as arrays of doubles");
 
-// Component c of the Vec3s at the lanes' indices (idx3 holds 3 x index).
+// Loads p[idx] into the lanes. The hardware gather where there is one (xsimd 8.1's own gather
+// resolves to its element-by-element fallback for doubles).
+inline Batch gather_at(const double* p, const Index& idx) {
+#if defined(__AVX512F__)
+  if constexpr (kLanes == 8) return Batch(_mm512_i64gather_pd(idx, p, sizeof(double)));
+#elif defined(__AVX2__)
+  if constexpr (kLanes == 4) return Batch(_mm256_i64gather_pd(p, idx, sizeof(double)));
+#endif
+  return Batch::gather(p, idx);
+}
+
+// The Vec3s at the lanes' indices (idx3 holds 3 x index).
 inline BVec gather(const std::vector<Vec3>& a, const Index& idx3) {
   const double* p = &a.data()->x;
-  return {Batch::gather(p, idx3), Batch::gather(p + 1, idx3), Batch::gather(p + 2, idx3)};
+  return {gather_at(p, idx3), gather_at(p + 1, idx3), gather_at(p + 2, idx3)};
 }
 inline Batch gather(const std::vector<double>& a, const Index& idx) {
-  return Batch::gather(a.data(), idx);
+  return gather_at(a.data(), idx);
+}
+// Eight consecutive Vec3s (24 doubles) to and from three batches of x, y and z, by two-source
+// permutes (AVX-512 only; other builds go through the lanes one by one).
+#if defined(__AVX512F__)
+struct Transpose8 {
+  // aos -> soa: lane l of component c is double 3 l + c, in register (3 l + c) / 8
+  static constexpr std::array<std::int64_t, 8> gather_first(int c) {
+    std::array<std::int64_t, 8> a{};
+    for (int l = 0; l < 8; ++l) a[l] = (3 * l + c) < 16 ? (3 * l + c) : 0;
+    return a;
+  }
+  static constexpr std::array<std::int64_t, 8> gather_second(int c) {
+    std::array<std::int64_t, 8> a{};
+    for (int l = 0; l < 8; ++l) a[l] = (3 * l + c) < 16 ? l : 8 + (3 * l + c) % 8;
+    return a;
+  }
+  // soa -> aos: double s of register r is component (8 r + s) % 3 of lane (8 r + s) / 3
+  static constexpr std::array<std::int64_t, 8> scatter_first(int r) {
+    std::array<std::int64_t, 8> a{};
+    for (int q = 0; q < 8; ++q) {
+      const int p = 8 * r + q, c = p % 3;
+      a[q] = c == 0 ? p / 3 : (c == 1 ? 8 + p / 3 : 0);
+    }
+    return a;
+  }
+  static constexpr std::array<std::int64_t, 8> scatter_second(int r) {
+    std::array<std::int64_t, 8> a{};
+    for (int q = 0; q < 8; ++q) {
+      const int p = 8 * r + q;
+      a[q] = p % 3 == 2 ? 8 + p / 3 : q;
+    }
+    return a;
+  }
+  static __m512i idx(const std::array<std::int64_t, 8>& a) { return _mm512_loadu_si512(a.data()); }
+};
+
+inline BVec load8(const Vec3* v) {
+  const double* p = &v->x;
+  const __m512d m0 = _mm512_loadu_pd(p), m1 = _mm512_loadu_pd(p + 8), m2 = _mm512_loadu_pd(p + 16);
+  const auto component = [&](int c) {
+    static constexpr std::array<std::array<std::int64_t, 8>, 3> first{
+        Transpose8::gather_first(0), Transpose8::gather_first(1), Transpose8::gather_first(2)};
+    static constexpr std::array<std::array<std::int64_t, 8>, 3> second{
+        Transpose8::gather_second(0), Transpose8::gather_second(1), Transpose8::gather_second(2)};
+    const __m512d t = _mm512_permutex2var_pd(m0, Transpose8::idx(first[c]), m1);
+    return Batch(_mm512_permutex2var_pd(t, Transpose8::idx(second[c]), m2));
+  };
+  return {component(0), component(1), component(2)};
+}
+
+inline void store8(Vec3* v, const BVec& b) {
+  double* p = &v->x;
+  static constexpr std::array<std::array<std::int64_t, 8>, 3> first{
+      Transpose8::scatter_first(0), Transpose8::scatter_first(1), Transpose8::scatter_first(2)};
+  static constexpr std::array<std::array<std::int64_t, 8>, 3> second{
+      Transpose8::scatter_second(0), Transpose8::scatter_second(1), Transpose8::scatter_second(2)};
+  for (int r = 0; r < 3; ++r) {
+    const __m512d u = _mm512_permutex2var_pd(b.x, Transpose8::idx(first[r]), b.y);
+    _mm512_storeu_pd(p + 8 * r, _mm512_permutex2var_pd(u, Transpose8::idx(second[r]), b.z));
+  }
+}
+#endif
+
+// A bond array's block: a plain load for a full block, else the lanes' (repeated) indices.
+inline Batch block_of(const std::vector<double>& a, std::size_t b0, bool full, const Index& idx) {
+  return full ? Batch::load_unaligned(&a[b0]) : gather_at(a.data(), idx);
+}
+inline BVec block_of(const std::vector<Vec3>& a, std::size_t b0, bool full, const Index& idx3) {
+#if defined(__AVX512F__)
+  if (full) return load8(&a[b0]);
+#endif
+  (void)b0;
+  (void)full;
+  return gather(a, idx3);
 }
 
 // A block's values lane by lane, for the per-lane work (breaks, partial blocks, contacts).
@@ -345,22 +431,23 @@ void Simulation::compute_bond_loads(double dt) {
     const Batch root_m = damped ? sqrt_reduced(inv_mi, inv_mj) : Batch(0.0);
     const Batch root_i =
         law.zeta > 0.0 ? sqrt_reduced(gather(ps.inv_i, iidx), gather(ps.inv_i, jidx)) : Batch(0.0);
-    const Batch rb = gather(bs.radius, bidx);
-    BasicBondElasticState<Batch> s{gather(bs.fn, bidx), gather(bs.fs, 3 * bidx),
-                                   gather(bs.mn, bidx), gather(bs.ms, 3 * bidx)};
+    const bool full = lanes == kLanes;
+    const Batch rb = block_of(bs.radius, b0, full, bidx);
+    const Index bidx3 = 3 * bidx;
+    BasicBondElasticState<Batch> s{
+        block_of(bs.fn, b0, full, bidx), block_of(bs.fs, b0, full, bidx3),
+        block_of(bs.mn, b0, full, bidx), block_of(bs.ms, b0, full, bidx3)};
     const BasicBondLoads<Batch> loads =
         law.update(k.n, k.vrel, dw, k.spin, rb, root_m, root_i, dt, s);
     // the cheap bounds of the failure check; a lane over them is checked exactly below
-    const Batch factor = gather(bs.strength, bidx);
+    const Batch factor = block_of(bs.strength, b0, full, bidx);
     const StressBounds<Batch> bound = ParallelBondLaw::stress_bounds(s, rb);
-    const LaneValues maybe_fails(
-        xsimd::select(bound.sigma < law.sigma_c * factor && bound.tau < law.tau_c * factor,
-                      Batch(0.0), Batch(1.0)));
+    const auto safe = bound.sigma < law.sigma_c * factor && bound.tau < law.tau_c * factor;
     BVec fj = loads.force_j;
     // the contact spring acting in parallel with the bond (PFC linear parallel-bond model)
     BVec xi_new{};
+    const Index pidx3 = Index::load_aligned(pair3);
     if (n_pair > 0) {
-      const Index pidx3 = Index::load_aligned(pair3);
       BVec xi_c = gather(nl.xi, pidx3);
       const auto touching = k.overlap > 0.0;
       if (xsimd::any(touching)) {
@@ -369,9 +456,30 @@ void Simulation::compute_bond_loads(double dt) {
         xi_new = select(touching, xi_c, BVec{});
       }
     }
-    const LaneValues fn(s.fn), mn(s.mn);
-    const LaneVecs fs(s.fs), ms(s.ms), force_i(-fj), moment_j(loads.moment_j + cross(k.cj, fj)),
-        moment_i(-loads.moment_j - cross(k.ci, fj)), xi_out(xi_new);
+    const BVec out_force_i = -fj, out_moment_j = loads.moment_j + cross(k.cj, fj),
+               out_moment_i = -loads.moment_j - cross(k.ci, fj);
+#if defined(__AVX512F__)
+    if (full && n_live == kLanes && xsimd::all(safe)) {
+      // the common block: eight intact bonds, none near failure
+      s.fn.store_unaligned(&bs.fn[b0]);
+      s.mn.store_unaligned(&bs.mn[b0]);
+      store8(&bs.fs[b0], s.fs);
+      store8(&bs.ms[b0], s.ms);
+      store8(&bs.force_i[b0], out_force_i);
+      store8(&bs.moment_j[b0], out_moment_j);
+      store8(&bs.moment_i[b0], out_moment_i);
+      if (n_pair > 0) {
+        const LaneVecs xi_out(xi_new);
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          if (has_pair[l]) nl.xi[bs.pair[b0 + l]] = xi_out[l];
+        }
+      }
+      continue;
+    }
+#endif
+    const LaneValues fn(s.fn), mn(s.mn), maybe_fails(xsimd::select(safe, Batch(0.0), Batch(1.0)));
+    const LaneVecs fs(s.fs), ms(s.ms), force_i(out_force_i), moment_j(out_moment_j),
+        moment_i(out_moment_i), xi_out(xi_new);
     for (std::size_t l = 0; l < lanes; ++l) {
       if (!live[l]) continue;
       const std::size_t b = b0 + l;
