@@ -222,40 +222,6 @@ inline T sqrt_reduced(const T& inv_a, const T& inv_b) {
   return 1.0 / sqrt(inv_a + inv_b);
 }
 
-void Simulation::kick_drift() {
-  ParticleStore& ps = particles;
-  const std::size_t n = ps.size();
-  const double h = 0.5 * dt_, dt = dt_;
-  const Vec3 g = params_.gravity;
-#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
-  for (std::size_t p = 0; p < n; ++p) {
-    add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
-    add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
-    ps.x[p] += ps.v[p] * dt;
-    ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
-  }
-}
-
-void Simulation::kick() {
-  ParticleStore& ps = particles;
-  const std::size_t n = ps.size();
-  const double h = 0.5 * dt_;
-  const Vec3 g = params_.gravity;
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(||     \
-                                                    : bad) \
-    num_threads(team_) if (n >= parallel_min_items())
-  for (std::size_t p = 0; p < n; ++p) {
-    add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
-    add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
-    // a sum is finite only if all its terms are
-    const double sum = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
-                       ps.w[p].x + ps.w[p].y + ps.w[p].z;
-    bad = bad || !std::isfinite(sum);
-  }
-  if (bad) report_non_finite();
-}
-
 namespace {
 // The bond loop runs on SIMD batches of doubles, one bond per lane (xsimd; the width is the
 // build's: 8 with AVX-512, 2 with plain x86-64). Every bond is evaluated in a lane, also in the
@@ -287,66 +253,81 @@ inline BVec gather(const std::vector<Vec3>& a, const Index& idx3) {
 inline Batch gather(const std::vector<double>& a, const Index& idx) {
   return gather_at(a.data(), idx);
 }
-// Eight consecutive Vec3s (24 doubles) to and from three batches of x, y and z, by two-source
-// permutes (AVX-512 only; other builds go through the lanes one by one).
+// Eight consecutive records of S doubles (Vec3: S = 3, Quat: S = 4) to and from S batches, one
+// per field, by chains of two-source permutes (AVX-512 only; other builds go through the lanes one
+// by one). Field c of lane l is double S l + c of the block, in register (S l + c) / 8.
 #if defined(__AVX512F__)
+template <int S>
 struct Transpose8 {
-  // aos -> soa: lane l of component c is double 3 l + c, in register (3 l + c) / 8
-  static constexpr std::array<std::int64_t, 8> gather_first(int c) {
-    std::array<std::int64_t, 8> a{};
-    for (int l = 0; l < 8; ++l) a[l] = (3 * l + c) < 16 ? (3 * l + c) : 0;
-    return a;
-  }
-  static constexpr std::array<std::int64_t, 8> gather_second(int c) {
-    std::array<std::int64_t, 8> a{};
-    for (int l = 0; l < 8; ++l) a[l] = (3 * l + c) < 16 ? l : 8 + (3 * l + c) % 8;
-    return a;
-  }
-  // soa -> aos: double s of register r is component (8 r + s) % 3 of lane (8 r + s) / 3
-  static constexpr std::array<std::int64_t, 8> scatter_first(int r) {
-    std::array<std::int64_t, 8> a{};
-    for (int q = 0; q < 8; ++q) {
-      const int p = 8 * r + q, c = p % 3;
-      a[q] = c == 0 ? p / 3 : (c == 1 ? 8 + p / 3 : 0);
+  using Table = std::array<std::int64_t, 8>;
+  // gather field c: step 1 takes registers 0 and 1, step k > 1 keeps the lanes so far or takes
+  // register k's
+  static constexpr Table load_step(int c, int k) {
+    Table a{};
+    for (int l = 0; l < 8; ++l) {
+      const int p = S * l + c, reg = p / 8, slot = p % 8;
+      if (k == 1)
+        a[l] = reg == 0 ? slot : (reg == 1 ? 8 + slot : 0);
+      else
+        a[l] = reg == k ? 8 + slot : l;
     }
     return a;
   }
-  static constexpr std::array<std::int64_t, 8> scatter_second(int r) {
-    std::array<std::int64_t, 8> a{};
+  // build register r: step 1 takes fields 0 and 1, step k > 1 keeps the slots so far or takes
+  // field k's
+  static constexpr Table store_step(int r, int k) {
+    Table a{};
     for (int q = 0; q < 8; ++q) {
-      const int p = 8 * r + q;
-      a[q] = p % 3 == 2 ? 8 + p / 3 : q;
+      const int p = 8 * r + q, l = p / S, c = p % S;
+      if (k == 1)
+        a[q] = c == 0 ? l : (c == 1 ? 8 + l : 0);
+      else
+        a[q] = c == k ? 8 + l : q;
     }
     return a;
   }
-  static __m512i idx(const std::array<std::int64_t, 8>& a) { return _mm512_loadu_si512(a.data()); }
+  template <class F>
+  static constexpr std::array<std::array<Table, S>, S> tables(F f) {
+    std::array<std::array<Table, S>, S> t{};
+    for (int i = 0; i < S; ++i)
+      for (int k = 1; k < S; ++k) t[i][k] = f(i, k);
+    return t;
+  }
+  static __m512i idx(const Table& a) { return _mm512_loadu_si512(a.data()); }
+
+  static std::array<Batch, S> load(const double* p) {
+    static constexpr auto steps = tables(load_step);
+    std::array<Batch, S> m;  // the block's registers
+    for (int r = 0; r < S; ++r) m[r] = Batch::load_unaligned(p + 8 * r);
+    std::array<Batch, S> out;
+    for (int c = 0; c < S; ++c) {
+      __m512d t = _mm512_permutex2var_pd(m[0], idx(steps[c][1]), m[1]);
+      for (int k = 2; k < S; ++k) t = _mm512_permutex2var_pd(t, idx(steps[c][k]), m[k]);
+      out[c] = Batch(t);
+    }
+    return out;
+  }
+  static void store(double* p, const std::array<Batch, S>& f) {
+    static constexpr auto steps = tables(store_step);
+    for (int r = 0; r < S; ++r) {
+      __m512d u = _mm512_permutex2var_pd(f[0], idx(steps[r][1]), f[1]);
+      for (int k = 2; k < S; ++k) u = _mm512_permutex2var_pd(u, idx(steps[r][k]), f[k]);
+      _mm512_storeu_pd(p + 8 * r, u);
+    }
+  }
 };
 
 inline BVec load8(const Vec3* v) {
-  const double* p = &v->x;
-  const __m512d m0 = _mm512_loadu_pd(p), m1 = _mm512_loadu_pd(p + 8), m2 = _mm512_loadu_pd(p + 16);
-  const auto component = [&](int c) {
-    static constexpr std::array<std::array<std::int64_t, 8>, 3> first{
-        Transpose8::gather_first(0), Transpose8::gather_first(1), Transpose8::gather_first(2)};
-    static constexpr std::array<std::array<std::int64_t, 8>, 3> second{
-        Transpose8::gather_second(0), Transpose8::gather_second(1), Transpose8::gather_second(2)};
-    const __m512d t = _mm512_permutex2var_pd(m0, Transpose8::idx(first[c]), m1);
-    return Batch(_mm512_permutex2var_pd(t, Transpose8::idx(second[c]), m2));
-  };
-  return {component(0), component(1), component(2)};
+  const auto f = Transpose8<3>::load(&v->x);
+  return {f[0], f[1], f[2]};
 }
-
-inline void store8(Vec3* v, const BVec& b) {
-  double* p = &v->x;
-  static constexpr std::array<std::array<std::int64_t, 8>, 3> first{
-      Transpose8::scatter_first(0), Transpose8::scatter_first(1), Transpose8::scatter_first(2)};
-  static constexpr std::array<std::array<std::int64_t, 8>, 3> second{
-      Transpose8::scatter_second(0), Transpose8::scatter_second(1), Transpose8::scatter_second(2)};
-  for (int r = 0; r < 3; ++r) {
-    const __m512d u = _mm512_permutex2var_pd(b.x, Transpose8::idx(first[r]), b.y);
-    _mm512_storeu_pd(p + 8 * r, _mm512_permutex2var_pd(u, Transpose8::idx(second[r]), b.z));
-  }
+inline void store8(Vec3* v, const BVec& b) { Transpose8<3>::store(&v->x, {b.x, b.y, b.z}); }
+using BQuat = BasicQuat<Batch>;
+inline BQuat load8(const Quat* q) {
+  const auto f = Transpose8<4>::load(&q->w);
+  return {f[0], f[1], f[2], f[3]};
 }
+inline void store8(Quat* q, const BQuat& b) { Transpose8<4>::store(&q->w, {b.w, b.x, b.y, b.z}); }
 #endif
 
 // A bond array's block: a plain load for a full block, else the lanes' (repeated) indices.
@@ -373,7 +354,100 @@ struct LaneVecs {
   explicit LaneVecs(const BVec& b) : x(b.x), y(b.y), z(b.z) {}
   Vec3 operator[](std::size_t l) const { return {x[l], y[l], z[l]}; }
 };
+#if defined(__AVX512F__)
+// The lanes whose degree of freedom `bit` is free (not held), from eight held masks.
+inline xsimd::batch_bool<double> free_lanes(const std::uint8_t* held, std::uint8_t bit) {
+  const __m512i h = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(held)));
+  return xsimd::batch_bool<double>(_mm512_testn_epi64_mask(h, _mm512_set1_epi64(bit)));
+}
+inline void add_masked(BVec& v, const BVec& dv, const std::uint8_t* held, std::uint8_t bx) {
+  v.x = xsimd::select(free_lanes(held, bx), v.x + dv.x, v.x);
+  v.y = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 1)), v.y + dv.y, v.y);
+  v.z = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 2)), v.z + dv.z, v.z);
+}
+inline BVec broadcast(const Vec3& a) { return {Batch(a.x), Batch(a.y), Batch(a.z)}; }
+#endif
 }  // namespace
+
+// The half kicks and the drift go eight particles at a time through SIMD batches (AVX-512 builds;
+// the same operations as the particle-by-particle loop, which takes the rest: a block with a
+// rotation too large for the series, the last partial block, other builds). Blocks are the unit
+// of work sharing, so every particle takes the same path for any thread count.
+void Simulation::kick_drift() {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const double h = 0.5 * dt_, dt = dt_;
+  const Vec3 g = params_.gravity;
+  const std::size_t blocks = (n + kLanes - 1) / kLanes;
+#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t p0 = blk * kLanes, p1 = std::min(n, p0 + kLanes);
+#if defined(__AVX512F__)
+    if (p1 - p0 == kLanes) {
+      BVec v = load8(&ps.v[p0]), w = load8(&ps.w[p0]);
+      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + broadcast(g)) * h,
+                 &ps.held[p0], dof::tx);
+      add_masked(w, load8(&ps.torque[p0]) * (Batch::load_unaligned(&ps.inv_i[p0]) * h),
+                 &ps.held[p0], dof::rx);
+      const BVec phi = w * dt;
+      if (xsimd::all(norm2(phi) < kSmallRotation2)) {
+        store8(&ps.v[p0], v);
+        store8(&ps.w[p0], w);
+        BVec x = load8(&ps.x[p0]);
+        x += v * dt;
+        store8(&ps.x[p0], x);
+        store8(&ps.q[p0], normalized(quat_from_small_rotation_vector(phi) * load8(&ps.q[p0])));
+        continue;
+      }
+    }
+#endif
+    for (std::size_t p = p0; p < p1; ++p) {
+      add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
+      add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+      ps.x[p] += ps.v[p] * dt;
+      ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
+    }
+  }
+}
+
+void Simulation::kick() {
+  ParticleStore& ps = particles;
+  const std::size_t n = ps.size();
+  const double h = 0.5 * dt_;
+  const Vec3 g = params_.gravity;
+  const std::size_t blocks = (n + kLanes - 1) / kLanes;
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(||     \
+                                                    : bad) \
+    num_threads(team_) if (n >= parallel_min_items())
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t p0 = blk * kLanes, p1 = std::min(n, p0 + kLanes);
+#if defined(__AVX512F__)
+    if (p1 - p0 == kLanes) {
+      BVec v = load8(&ps.v[p0]), w = load8(&ps.w[p0]);
+      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + broadcast(g)) * h,
+                 &ps.held[p0], dof::tx);
+      add_masked(w, load8(&ps.torque[p0]) * (Batch::load_unaligned(&ps.inv_i[p0]) * h),
+                 &ps.held[p0], dof::rx);
+      store8(&ps.v[p0], v);
+      store8(&ps.w[p0], w);
+      const BVec x = load8(&ps.x[p0]);
+      const Batch sum = x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z;
+      bad = bad || !xsimd::all(xsimd::isfinite(sum));
+      continue;
+    }
+#endif
+    for (std::size_t p = p0; p < p1; ++p) {
+      add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
+      add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
+      // a sum is finite only if all its terms are
+      const double sum = ps.x[p].x + ps.x[p].y + ps.x[p].z + ps.v[p].x + ps.v[p].y + ps.v[p].z +
+                         ps.w[p].x + ps.w[p].y + ps.w[p].z;
+      bad = bad || !std::isfinite(sum);
+    }
+  }
+  if (bad) report_non_finite();
+}
 
 void Simulation::compute_bond_loads(double dt) {
   const ParticleStore& ps = particles;
