@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "icedem/models/parallel_bond.hpp"
 #include "support.hpp"
@@ -170,4 +171,114 @@ TEST(Bond, CantileverTipDeflectionMatchesDiscreteBeam) {
   }
   const double tip = tip_sum / samples;
   EXPECT_NEAR(tip, u, 0.02 * u);  // tolerance 2 %
+}
+
+namespace {
+// A 3 x 6 bonded patch (27 bonds: three full blocks of eight and a partial one) whose particles
+// move at held, random velocities and whose bonds carry a random elastic state; the rows sit a
+// little closer than D, so that every bond along x also has a contact spring in parallel. Bond 5
+// is broken beforehand and bond 11 is made weak enough to break in the step.
+std::unique_ptr<Simulation> random_patch(int threads) {
+  SimulationParams prm = bond_params();
+  prm.contact.zeta = 0.1;  // the dashpots take the effective masses
+  prm.threads = threads;
+  auto sim = std::make_unique<Simulation>(prm);
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto& ps = sim->particles;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 6; ++c) ps.add({c * 0.999 * kD, r * 1.001 * kD, 0.0}, 0.5 * kD, kRho);
+  }
+  for (std::uint32_t p = 0; p < ps.size(); ++p) {
+    ps.v[p] = {0.01 * u(gen), 0.01 * u(gen), 0.01 * u(gen)};
+    ps.w[p] = {0.5 * u(gen), 0.5 * u(gen), 0.5 * u(gen)};
+    ps.held[p] = dof::all;  // the kicks leave the velocities as they are
+  }
+  for (std::uint32_t r = 0; r < 3; ++r) {
+    for (std::uint32_t c = 0; c < 6; ++c) {
+      if (c + 1 < 6) sim->bonds.add(6 * r + c, 6 * r + c + 1, 0.5 * kR);
+      if (r + 1 < 3) sim->bonds.add(6 * r + c, 6 * (r + 1) + c, 0.5 * kR);
+    }
+  }
+  auto& bs = sim->bonds;
+  for (std::size_t b = 0; b < bs.size(); ++b) {
+    bs.fn[b] = 0.2 * u(gen);
+    bs.fs[b] = {0.1 * u(gen), 0.1 * u(gen), 0.1 * u(gen)};
+    bs.mn[b] = 1e-4 * u(gen);
+    bs.ms[b] = {1e-4 * u(gen), 1e-4 * u(gen), 1e-4 * u(gen)};
+  }
+  sim->set_dt(1e-6);
+  sim->prepare();
+  bs.state[5] = BondState::broken;
+  bs.fn[5] = bs.mn[5] = 0.0;
+  bs.fs[5] = bs.ms[5] = bs.force_i[5] = bs.moment_i[5] = bs.moment_j[5] = Vec3{};
+  bs.strength[11] = 1e-6;
+  return sim;
+}
+}  // namespace
+
+TEST(BondKernel, EveryLaneGivesTheScalarLawsLoads) {
+  // The bond loop evaluates eight bonds at a time in SIMD lanes; each bond's loads must be those
+  // of the scalar laws applied to it alone (to rounding: the two forms may fuse multiply-adds
+  // differently), for a partial block, a broken and a breaking bond, with 1 to 3 threads.
+  ForceParallel threaded;
+  for (int threads = 1; threads <= 3; ++threads) {
+    auto sim = random_patch(threads);
+    const ParticleStore before_p = sim->particles;
+    const BondStore before = sim->bonds;
+    const NeighborList before_nl = sim->neighbors;
+    const double dt = sim->dt();
+    sim->step();
+    const SimulationParams& prm = sim->params();
+    const BondStore& bs = sim->bonds;
+    std::size_t with_contact = 0;
+    for (std::size_t b = 0; b < bs.size(); ++b) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", bond " << b);
+      if (b == 5) {
+        EXPECT_EQ(bs.state[b], BondState::broken);
+        EXPECT_TRUE(bs.force_i[b] == Vec3{});
+        continue;
+      }
+      if (b == 11) {
+        EXPECT_EQ(bs.state[b], BondState::broken);
+        ASSERT_EQ(sim->breaks.size(), 1u);
+        EXPECT_EQ(sim->breaks[0].bond, 11u);
+        continue;
+      }
+      const std::uint32_t i = bs.i[b], j = bs.j[b];
+      const auto& ps = before_p;
+      const Vec3 xi = ps.x[i] + ps.v[i] * dt, xj = ps.x[j] + ps.v[j] * dt;  // after the drift
+      const Vec3 d = xj - xi;
+      const double dist = norm(d);
+      const Vec3 n = d * (1.0 / dist);
+      const double overlap = ps.r[i] + ps.r[j] - dist;
+      const Vec3 ci = n * (ps.r[i] - 0.5 * overlap), cj = ci - d;
+      const Vec3 vrel = ps.v[j] + cross(ps.w[j], cj) - ps.v[i] - cross(ps.w[i], ci);
+      const double spin = 0.5 * dot(ps.w[i] + ps.w[j], n);
+      const double root_m = 1.0 / std::sqrt(ps.inv_m[i] + ps.inv_m[j]);
+      BondElasticState s{before.fn[b], before.fs[b], before.mn[b], before.ms[b]};
+      const BondLoads loads =
+          prm.bond.update(n, vrel, ps.w[j] - ps.w[i], spin, bs.radius[b], root_m, 0.0, dt, s);
+      Vec3 fj = loads.force_j;
+      if (overlap > 0.0) {
+        Vec3 xi_spring = before_nl.xi[before.pair[b]];
+        fj += prm.contact.force(n, overlap, vrel, spin, root_m, dt, xi_spring);
+        ++with_contact;
+      }
+      const auto near = [](const Vec3& a, const Vec3& e) {
+        const double scale = 1e-12 * (norm(e) + 1e-30);
+        EXPECT_NEAR(a.x, e.x, scale);
+        EXPECT_NEAR(a.y, e.y, scale);
+        EXPECT_NEAR(a.z, e.z, scale);
+      };
+      EXPECT_NEAR(bs.fn[b], s.fn, 1e-12 * std::fabs(s.fn));
+      EXPECT_NEAR(bs.mn[b], s.mn, 1e-12 * std::fabs(s.mn));
+      near(bs.fs[b], s.fs);
+      near(bs.ms[b], s.ms);
+      near(bs.force_i[b], -fj);
+      near(bs.moment_j[b], loads.moment_j + cross(cj, fj));
+      near(bs.moment_i[b], -loads.moment_j - cross(ci, fj));
+    }
+    EXPECT_EQ(with_contact, 14u);  // the bonds along x (3 rows of 5) but bond 11, which breaks
+  }
 }

@@ -212,3 +212,56 @@ TEST(Contact, HistoryOfAPairThatSeparatesOnARebuildStepIsDropped) {
   EXPECT_EQ(sim.particles.f[1].y, 0.0);
   EXPECT_EQ(sim.particles.f[1].z, 0.0);
 }
+
+TEST(Integration, EveryParticleOfABlockFallsAndSpinsAsInClosedForm) {
+  // The kicks and the drift take eight particles at a time in SIMD lanes (the rest one by one).
+  // 19 free, far-apart spheres under gravity (two full blocks and a partial one), some with held
+  // components: x = x0 + v0 t + g t^2 / 2 for the free components (exact for the leapfrog under a
+  // constant force, to rounding), held components keep their velocity, and a constant spin w
+  // turns the orientation by |w| t about w (|w dt| small: the series branch; particle 9 spins
+  // fast enough for the sine and cosine, so its block takes the particle-by-particle loop).
+  ForceParallel threaded;
+  for (int threads = 1; threads <= 2; ++threads) {
+    SimulationParams prm;
+    prm.gravity = {0.0, 0.0, -9.81};
+    prm.threads = threads;
+    Simulation sim(prm);
+    std::mt19937_64 gen(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Vec3> x0, v0, w0;
+    for (int p = 0; p < 19; ++p) {
+      sim.particles.add({p * 1.0, 0.0, 0.0}, 0.5 * kD, kRho);
+      x0.push_back(sim.particles.x.back());
+      v0.push_back({u(gen), u(gen), u(gen)});
+      w0.push_back(p == 9 ? Vec3{0.0, 0.0, 1000.0}
+                          : Vec3{2.0 * u(gen), 2.0 * u(gen), 2.0 * u(gen)});
+      sim.particles.v.back() = v0.back();
+      sim.particles.w.back() = w0.back();
+    }
+    sim.particles.held[3] = dof::tz;  // falls not: keeps its vertical velocity
+    sim.particles.held[12] = dof::ty | dof::rx;
+    sim.set_dt(1e-5);
+    sim.prepare();
+    const int steps = 200;
+    for (int s = 0; s < steps; ++s) sim.step();
+    const double t = steps * 1e-5;
+    for (int p = 0; p < 19; ++p) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", particle " << p);
+      const bool falls = p != 3;
+      const Vec3 expected = x0[p] + v0[p] * t + Vec3{0.0, 0.0, falls ? -0.5 * 9.81 * t * t : 0.0};
+      EXPECT_NEAR(sim.particles.x[p].x, expected.x, 1e-12);
+      EXPECT_NEAR(sim.particles.x[p].y, expected.y, 1e-12);
+      EXPECT_NEAR(sim.particles.x[p].z, expected.z, 1e-12);
+      EXPECT_NEAR(sim.particles.v[p].z, v0[p].z - (falls ? 9.81 * t : 0.0), 1e-12);
+      EXPECT_EQ(sim.particles.v[p].y, v0[p].y);  // no force along y
+      // the orientation: rotation by w t (a constant spin: no torque on a free sphere)
+      const Vec3 axis = w0[p] * (1.0 / norm(w0[p]));
+      const double angle = norm(w0[p]) * t;
+      const Quat& q = sim.particles.q[p];
+      EXPECT_NEAR(q.w, std::cos(0.5 * angle), 1e-9);
+      EXPECT_NEAR(q.x, axis.x * std::sin(0.5 * angle), 1e-9);
+      EXPECT_NEAR(q.y, axis.y * std::sin(0.5 * angle), 1e-9);
+      EXPECT_NEAR(q.z, axis.z * std::sin(0.5 * angle), 1e-9);
+    }
+  }
+}
