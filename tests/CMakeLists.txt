@@ -68,7 +68,7 @@ add_output_test(cli.run_time_step_override "time step 1e-05 s \\(set; the automa
                 icedem run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-cone.toml
                 --out ${CMAKE_CURRENT_BINARY_DIR}/run-override --force --duration 0.002
                 --set run.time_step=1e-5)
-add_output_test(cli.bench_json "\"particle_steps_per_s\".*\"state_hash\".*\"profile\".*\"bonds\".*\"memory\".*\"bytes_per_particle\".*\"peak_resident_bytes\""
+add_output_test(cli.bench_json "\"simd_lanes\":[248],.*\"particle_steps_per_s\".*\"state_hash\".*\"profile\".*\"bonds\".*\"memory\".*\"bytes_per_particle\".*\"peak_resident_bytes\""
                 icedem bench --nx 20 --ny 20 --steps 50 --threads 1)
 add_output_test(cli.bench_cone "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cone.sh
                 $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/cli-bench-cone)

@@ -45,6 +45,7 @@ nlohmann::ordered_json timing_json(const Simulation& sim, const BenchOpts& o, do
   j["warmup_steps"] = o.warmup;
   j["threads"] = team_size(o.threads);
   j["cores"] = std::thread::hardware_concurrency();
+  j["simd_lanes"] = Simulation::simd_lanes();  // doubles per SIMD batch of this build
   j["time_step_s"] = sim.dt();
   j["neighbor_rebuilds"] = rebuilds;
   j["seconds"] = sec;

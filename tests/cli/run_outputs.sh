@@ -17,6 +17,7 @@ head -1 "$work/a/breaks.csv" | grep -q '^time_s,step,bond,particle_i,particle_j,
 [ "$(wc -l < "$work/a/breaks.csv")" -gt 1 ] || fail "no bond broke"
 grep -q '"status": "completed"' "$work/a/summary.json" || fail "summary status"
 grep -q '"seed": 1' "$work/a/summary.json" || fail "summary seed"
+grep -q '"simd_lanes": [248]' "$work/a/summary.json" || fail "summary simd_lanes"
 grep -q '^icedem_version = ' "$work/a/scenario.resolved.toml" || fail "version not recorded"
 # the resolved scenario reads back to the same resolved scenario
 "$icedem" check "$work/a/scenario.resolved.toml" > "$work/check.txt" || fail "check of the resolved file"

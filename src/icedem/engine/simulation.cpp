@@ -449,6 +449,8 @@ void Simulation::kick() {
   if (bad) report_non_finite();
 }
 
+int Simulation::simd_lanes() { return static_cast<int>(kLanes); }
+
 void Simulation::compute_bond_loads(double dt) {
   const ParticleStore& ps = particles;
   BondStore& bs = bonds;

@@ -119,6 +119,8 @@ class Simulation {
   [[nodiscard]] MemoryUse memory_use() const;
   [[nodiscard]] Vec3 linear_momentum() const;
   [[nodiscard]] Vec3 angular_momentum() const;  // about the origin
+  // Lanes of the SIMD batches the bond loop and the kicks use (8 with AVX-512; the build's).
+  [[nodiscard]] static int simd_lanes();
   // FNV-1a hash of positions and velocities (bit patterns), for determinism checks.
   [[nodiscard]] std::uint64_t state_hash() const;
 

@@ -373,6 +373,9 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   j["simulated_time_s"] = sim().time();
   j["wall_time_s"] = wall;
   j["threads"] = scenario_.run.threads > 0 ? scenario_.run.threads : omp_get_max_threads();
+  // which build made the results: its instruction set (fused multiply-adds) changes their last
+  // bits, the thread count does not
+  j["simd_lanes"] = Simulation::simd_lanes();
   j["particle_steps_per_s"] =
       wall > 0.0 ? static_cast<double>(sim().particles.size() * sim().step_count()) / wall : 0.0;
   nlohmann::json structures = nlohmann::json::array();
