@@ -143,6 +143,9 @@ set(tiny_cone ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-cone.toml)
 add_output_test(cli.check_example
   "# model: 2294 particles \\(62 columns x 37 rows x 1 layers, 0.03203 m thick\\), 4489 bonds"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/small-cone.toml)
+add_output_test(cli.check_random_sheet_layout
+  "# model: [0-9]+ particles \\([0-9]+ per layer x 1 layers, 0.032 m thick\\)"
+  icedem check ${tiny_cone} --set ice.packing=random)
 add_output_test(cli.bad_input "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-input)
 add_output_test(cli.run_outputs "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_outputs.sh

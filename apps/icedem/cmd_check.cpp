@@ -17,20 +17,31 @@ namespace icedem::cli {
 
 namespace {
 
+// "62 columns x 37 rows x 1 layers" for a lattice; a random sheet has no rows and columns:
+// "2102 per layer x 1 layers".
+std::string layout(Packing packing, int columns, int rows, int layers, std::size_t particles) {
+  if (packing == Packing::random) {
+    const std::size_t per_layer = layers > 0 ? particles / static_cast<std::size_t>(layers) : 0;
+    return fmt::format("{} per layer x {} layers", per_layer, layers);
+  }
+  return fmt::format("{} columns x {} rows x {} layers", columns, rows, layers);
+}
+
 int check_bending(const Scenario& s) {
   const BendingTest t = make_bending_test(s);
   const BendingResult r = t.result();
   std::cout << resolved_toml(s, icedem::version);
   std::cout << fmt::format(
-      "# model: {} particles ({} columns x {} rows x {} layers, {:.4g} m x {:.4g} m section), {} "
+      "# model: {} particles ({}, {:.4g} m x {:.4g} m section), {} "
       "bonds; span {:.4g} m\n"
       "# packing {}: in-plane area fraction {:.4f}, coordination {:.3f} (2 x bonds within a "
       "layer / particles)\n"
       "# time step {:.4g} s; platen speed {:.4g} m/s; first-mode period {:.3g} s; failure "
       "expected after about {:.3g} s ({:.3g} steps)\n",
-      r.particles, r.columns, r.rows, r.layers, r.width, r.thickness, r.bonds, s.bending.span,
-      packing_name(s.ice.packing), r.area_fraction, r.coordination, r.dt, r.speed, r.period,
-      t.estimated_failure_time(), std::ceil(t.estimated_failure_time() / r.dt));
+      r.particles, layout(s.ice.packing, r.columns, r.rows, r.layers, r.particles), r.width,
+      r.thickness, r.bonds, s.bending.span, packing_name(s.ice.packing), r.area_fraction,
+      r.coordination, r.dt, r.speed, r.period, t.estimated_failure_time(),
+      std::ceil(t.estimated_failure_time() / r.dt));
   std::cout << strength_note(s, t.sim().bonds);
   return 0;
 }
@@ -97,16 +108,17 @@ int check_scenario(const ScenarioOptions& o) {
   const double dt = m.sim->dt();
   const double steps = std::ceil(s.run.duration / dt - 1e-9);
   std::cout << fmt::format(
-      "# model: {} particles ({} columns x {} rows x {} layers, {:.4g} m thick), {} bonds, {} "
+      "# model: {} particles ({}, {:.4g} m thick), {} bonds, {} "
       "structure(s)\n"
       "# packing {}: in-plane area fraction {:.4f}, coordination {:.3f} (2 x bonds within a "
       "layer / particles), {} bonds within layers; sheet made in {:.3g} s\n"
       "# {}; {:.0f} steps, {:.3g} particle-steps\n",
-      m.sim->particles.size(), m.sheet.columns, m.sheet.rows, m.sheet.layers, m.modelled_thickness,
-      m.sim->bonds.size(), m.sim->structures.size(), packing_name(s.ice.packing),
-      stats.area_fraction, stats.coordination, stats.layer_bonds, build_s,
-      s.run.time_step > 0.0 ? fmt::format("time step {:.4g} s (set)", dt) : est.describe(), steps,
-      steps * static_cast<double>(m.sim->particles.size()));
+      m.sim->particles.size(),
+      layout(s.ice.packing, m.sheet.columns, m.sheet.rows, m.sheet.layers, m.sheet.count),
+      m.modelled_thickness, m.sim->bonds.size(), m.sim->structures.size(),
+      packing_name(s.ice.packing), stats.area_fraction, stats.coordination, stats.layer_bonds,
+      build_s, s.run.time_step > 0.0 ? fmt::format("time step {:.4g} s (set)", dt) : est.describe(),
+      steps, steps * static_cast<double>(m.sim->particles.size()));
   std::cout << strength_note(s, m.sim->bonds);
   std::cout << plate_lines(m, s);
   return 0;
