@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -604,6 +605,13 @@ void Simulation::compute_contact_loads(double dt) {
   NeighborList& nl = neighbors;
   const LinearContactLaw law = params_.contact;
   const std::size_t np = nl.size();
+  const std::size_t n = ps.size();
+  if (in_contact_as_i_.size() != n) {  // the first step: never resized inside a later one
+    in_contact_as_i_.assign(n, 0);
+    in_contact_as_j_.assign(n, 0);
+  }
+  std::uint8_t* const as_i = in_contact_as_i_.data();
+  std::uint8_t* const as_j = in_contact_as_j_.data();
 #pragma omp parallel for schedule(static) num_threads(team_) if (np >= parallel_min_items())
   for (std::size_t k = 0; k < np; ++k) {
     if (nl.bonded[k]) continue;  // evaluated with its bond
@@ -622,6 +630,10 @@ void Simulation::compute_contact_loads(double dt) {
     const double root_m = law.zeta > 0.0 ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
     const Vec3 fj = law.force(pk.n, pk.overlap, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;
+    // a particle's pairs can straddle two threads' shares: relaxed atomic stores (plain stores
+    // on x86) of the same value
+    std::atomic_ref<std::uint8_t>(as_i[i]).store(1, std::memory_order_relaxed);
+    std::atomic_ref<std::uint8_t>(as_j[j]).store(1, std::memory_order_relaxed);
     nl.force_i[k] = -fj;
     nl.moment_i[k] = -cross(pk.ci, fj);
     nl.moment_j[k] = cross(pk.cj, fj);
@@ -635,31 +647,40 @@ void Simulation::gather_pair_loads() {
   const std::size_t n = ps.size();
   const Vec3* fa = applied_force.size() == n ? applied_force.data() : nullptr;
   const Vec3* ta = applied_torque.size() == n ? applied_torque.data() : nullptr;
+  // which end of its bond a particle is decides the force's sign and the moment read; taken from
+  // these tables rather than by a branch, which the mixed adjacency lists mispredict. f + (-1 x)
+  // is f - x exactly, so the sums are those of the branch.
+  const Vec3* const bond_moment[2] = {bs.moment_i.data(), bs.moment_j.data()};
+  static constexpr double bond_sign[2] = {1.0, -1.0};
+  std::uint8_t* const as_i = in_contact_as_i_.data();
+  std::uint8_t* const as_j = in_contact_as_j_.data();
 #pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t p = 0; p < n; ++p) {
     Vec3 f = fa ? fa[p] : Vec3{};
     Vec3 t = ta ? ta[p] : Vec3{};
     for (std::uint32_t e = bs.adj_start[p]; e < bs.adj_start[p + 1]; ++e) {
       // a broken bond's slots hold zeros: no need to look at its state
-      const std::uint32_t entry = bs.adj[e], b = entry >> 1;
-      if (entry & 1u) {
-        f -= bs.force_i[b];
-        t += bs.moment_j[b];
-      } else {
-        f += bs.force_i[b];
-        t += bs.moment_i[b];
+      const std::uint32_t entry = bs.adj[e], b = entry >> 1, end = entry & 1u;
+      f += bond_sign[end] * bs.force_i[b];
+      t += bond_moment[end][b];
+    }
+    // the same pairs in the same order as a loop over all of them: those skipped do not touch
+    if (as_i[p]) {
+      as_i[p] = 0;
+      for (std::uint32_t k = nl.start[p]; k < nl.start[p + 1]; ++k) {
+        if (!nl.touching[k]) continue;
+        f += nl.force_i[k];
+        t += nl.moment_i[k];
       }
     }
-    for (std::uint32_t k = nl.start[p]; k < nl.start[p + 1]; ++k) {
-      if (!nl.touching[k]) continue;
-      f += nl.force_i[k];
-      t += nl.moment_i[k];
-    }
-    for (std::uint32_t e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e) {
-      const std::uint32_t k = nl.by_j[e];
-      if (!nl.touching[k]) continue;
-      f -= nl.force_i[k];
-      t += nl.moment_j[k];
+    if (as_j[p]) {
+      as_j[p] = 0;
+      for (std::uint32_t e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e) {
+        const std::uint32_t k = nl.by_j[e];
+        if (!nl.touching[k]) continue;
+        f -= nl.force_i[k];
+        t += nl.moment_j[k];
+      }
     }
     ps.f[p] = f;
     ps.torque[p] = t;
@@ -687,8 +708,12 @@ void Simulation::compute_structure_loads(double dt) {
             for (std::size_t p = blk * reduction_block; p < end; ++p) {
               WallSlot* mine = slots + p * K;
               const Vec3 local = ps.x[p] - origin;
+              const bool near = box.near(local, ps.r[p]);
+              // far from the shape with no contact history (slots fill from the first): nothing
+              // to add, nothing to clear, and the slots' cache line is not written
+              if (!near && mine[0].feature < 0) continue;
               WallHit hits[K];
-              const int nh = box.near(local, ps.r[p]) ? shape.contacts(local, ps.r[p], hits) : 0;
+              const int nh = near ? shape.contacts(local, ps.r[p], hits) : 0;
               WallSlot next[K];
               for (int h = 0; h < nh; ++h) {
                 next[h].feature = hits[h].feature;
@@ -794,8 +819,9 @@ MemoryUse Simulation::memory_use() const {
   m.bonds = bonds.memory_bytes();
   m.neighbors = neighbors.memory_bytes();
   for (const Structure& s : structures) m.structures += held_bytes(s.slots);
-  m.other =
-      held_bytes(breaks, applied_force, applied_torque, block_sums_) + held_bytes(thread_breaks_);
+  m.other = held_bytes(breaks, applied_force, applied_torque, block_sums_, in_contact_as_i_,
+                       in_contact_as_j_) +
+            held_bytes(thread_breaks_);
   for (const auto& tb : thread_breaks_) m.other += held_bytes(tb);
   return m;
 }

@@ -147,6 +147,10 @@ class Simulation {
   // scratch reused every step (no allocation while stepping)
   std::vector<std::vector<BondBreak>> thread_breaks_;
   std::vector<Vec3> block_sums_;
+  // 1 where a particle is the i (first) or the j (second) of a touching contact in this step: set
+  // by the contact loop, read and cleared by the gather, which then skips the neighbour pairs of
+  // particles without contacts (most of an intact sheet)
+  std::vector<std::uint8_t> in_contact_as_i_, in_contact_as_j_;
 };
 
 // Number of particles summed together before block sums are added in order: sums over particles
