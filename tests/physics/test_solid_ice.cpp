@@ -4,8 +4,10 @@
 // modulus rho_w g (Hetenyi 1946).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "icedem/calibration/bending.hpp"
 #include "icedem/generate/bonding.hpp"
@@ -267,5 +269,86 @@ TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("water.plate_added_mass"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("0 to 0.2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WaterKernel, EveryParticleGetsTheWaterLawsLoads) {
+  // The Simulation's water loads against the closed form of the prism law, written out here, for
+  // every particle of a block-structured store: dry, partly and wholly submerged prisms, a sphere
+  // among them, the last partial block of eight, with 1 to 3 threads (tolerance 1e-12 relative:
+  // the two forms may fuse multiply-adds differently). No bonds and no contacts: after prepare() a
+  // particle's force is its water load with the added masses.
+  ForceParallel threaded;
+  constexpr double d = kH, area = 0.9 * d * d;
+  for (int threads = 1; threads <= 3; ++threads) {
+    SimulationParams prm = floating_params(d);
+    prm.water.added_mass = 0.5;
+    prm.water.plate_added_mass = 2.0;
+    prm.water.current = {0.02, -0.01, 0.0};
+    prm.threads = threads;
+    Simulation sim(prm);
+    std::mt19937_64 gen(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto& ps = sim.particles;
+    for (int p = 0; p < 27; ++p) {
+      // centres from 1.5 d under the water to 1.5 d above it: every state of immersion
+      const double z = (static_cast<double>(p % 9) / 8.0 - 0.5) * 3.0 * d;
+      ps.add({3.0 * d * p, 0.0, z}, 0.5 * d, kRho);
+      ps.cell_area[p] = p == 12 ? 0.0 : area;  // particle 12: a sphere
+      ps.m[p] = p == 12 ? ps.m[p] : kRho * area * d;
+      ps.inv_m[p] = 1.0 / ps.m[p];
+      ps.v[p] = {0.1 * u(gen), 0.1 * u(gen), 0.1 * u(gen)};
+      ps.w[p] = {2.0 * u(gen), 2.0 * u(gen), 2.0 * u(gen)};
+    }
+    sim.set_dt(1e-6);
+    sim.prepare();
+    const WaterLaw& w = sim.params().water;
+    const Vec3 g = prm.gravity;
+    int dry = 0, partly = 0, wholly = 0;
+    for (std::uint32_t p = 0; p < ps.size(); ++p) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", particle " << p);
+      const double m = ps.m[p];
+      Vec3 f, t;
+      if (p == 12) {
+        const WaterLoad l = w.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
+        const double r = ps.r[p];
+        const double ma =
+            w.added_mass * w.density * l.submerged * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        f = (l.force + m * g) * (m / (m + ma)) - m * g;
+        t = l.moment;
+      } else {
+        // the prism's closed form, written out: buoyancy rho_w g A d_sub, drag on the bottom
+        // face and on a submerged side face of width sqrt(A), the sphere's rotational drag
+        const double depth = w.level - (ps.x[p].z - 0.5 * d);
+        const double sub = std::clamp(depth, 0.0, d);
+        (sub == 0.0 ? dry : sub == d ? wholly : partly)++;
+        const Vec3 uv = ps.v[p] - w.current;
+        const double c = 0.5 * w.density * w.drag * norm(uv);
+        const Vec3 load{-c * std::sqrt(area) * sub * uv.x, -c * std::sqrt(area) * sub * uv.y,
+                        w.density * area * sub * -g.z - c * area * uv.z};
+        const double r = ps.r[p];
+        t = -(0.5 * w.density * w.rotational_drag * std::pow(r, 5) * (sub / d) * norm(ps.w[p])) *
+            ps.w[p];
+        if (sub == 0.0) {
+          f = t = Vec3{};  // out of the water: nothing
+        } else {
+          // (m + m_a) a = F + m g, the vertical added mass larger by the plate's
+          const double ma = w.added_mass * w.density * area * sub;
+          const double mz = ma + w.plate_added_mass * w.density * area * sub;
+          const Vec3 total = load + m * g;
+          f = Vec3{total.x * m / (m + ma), total.y * m / (m + ma), total.z * m / (m + mz)} - m * g;
+        }
+      }
+      const auto near = [](const Vec3& a, const Vec3& e, double scale) {
+        EXPECT_NEAR(a.x, e.x, 1e-12 * scale);
+        EXPECT_NEAR(a.y, e.y, 1e-12 * scale);
+        EXPECT_NEAR(a.z, e.z, 1e-12 * scale);
+      };
+      near(ps.f[p], f, norm(f) + m * 9.81);
+      near(ps.torque[p], t, norm(t) + 1e-30);
+    }
+    EXPECT_GT(dry, 0);
+    EXPECT_GT(partly, 0);
+    EXPECT_GT(wholly, 0);
   }
 }
