@@ -6,8 +6,9 @@
 # the HTML report (pooled peak distributions, statistics with their intervals beside the tank and
 # ISO 19906, one run's top views).
 # Results: hsva-1010-short-ensemble/ (report: hsva-1010-short-ensemble/report/index.html; each run
-# a normal run folder run-001/ ...). Extra arguments go to `icedem ensemble` (e.g. --runs 5,
-# --jobs 2). The full case (8 m x 5 m, 20 s, about an hour on two cores):
+# a normal run folder run-001/ ...). RUNS and JOBS set the number of runs and how many run at once
+# (e.g. RUNS=5 JOBS=2 bash tools/main-job.sh); extra arguments go to `icedem ensemble` (e.g. --set
+# run.time_step_safety=0.25). The full case (8 m x 5 m, 20 s, about an hour on two cores):
 # ./build/release/icedem run scenarios/hsva-1010.toml
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,7 @@ bash tools/install-python.sh build/release  # import icedem (docs/python.md)
 # shellcheck source=tools/hsva-short.sh
 source tools/hsva-short.sh
 out=hsva-1010-short-ensemble
-./build/release/icedem ensemble scenarios/hsva-1010.toml --runs 3 --jobs 3 "${hsva_short[@]}" \
+./build/release/icedem ensemble scenarios/hsva-1010.toml --runs "${RUNS:-3}" --jobs "${JOBS:-3}" \
+  "${hsva_short[@]}" \
   --duration "$hsva_short_duration" --out "$out" --force "$@"
 ./build/release/icedem report "$out" --force

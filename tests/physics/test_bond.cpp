@@ -282,3 +282,70 @@ TEST(BondKernel, EveryLaneGivesTheScalarLawsLoads) {
     EXPECT_EQ(with_contact, 14u);  // the bonds along x (3 rows of 5) but bond 11, which breaks
   }
 }
+
+TEST(Gather, EveryParticleSumsItsBondsAndEveryTouchingPair) {
+  // The gather reads a particle's pair slots only where the contact loop flagged it as a member
+  // of a touching pair. Its sums must be those of a loop over every pair in the same order, bit
+  // for bit: a random cluster with many overlaps, bonds among some of the pairs (one broken
+  // beforehand), on 1 to 3 threads, over a few steps.
+  ForceParallel threaded;
+  for (int threads = 1; threads <= 3; ++threads) {
+    SimulationParams prm = bond_params(1e12, 1e12);  // bonds that do not break
+    prm.threads = threads;
+    Simulation sim(prm);
+    std::mt19937_64 gen(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    auto& ps = sim.particles;
+    for (int p = 0; p < 40; ++p) {
+      ps.add({5.0 * kD * u(gen), 5.0 * kD * u(gen), 0.2 * kD * (u(gen) - 0.5)}, kR, kRho);
+      ps.v[p] = {0.01 * (u(gen) - 0.5), 0.01 * (u(gen) - 0.5), 0.0};
+    }
+    int bonded = 0;
+    for (std::uint32_t i = 0; i < ps.size(); ++i) {
+      for (std::uint32_t j = i + 1; j < ps.size(); ++j) {
+        if (norm(ps.x[j] - ps.x[i]) < 1.02 * kD && (i + j) % 3 == 0) {
+          sim.bonds.add(i, j, 0.5 * kR);
+          ++bonded;
+        }
+      }
+    }
+    ASSERT_GT(bonded, 3);
+    sim.set_dt(1e-6);
+    sim.prepare();
+    sim.bonds.state[0] = BondState::broken;  // a broken bond: a plain contact from now on
+    sim.bonds.force_i[0] = sim.bonds.moment_i[0] = sim.bonds.moment_j[0] = Vec3{};
+    for (int s = 0; s < 5; ++s) sim.step();
+    const BondStore& bs = sim.bonds;
+    const NeighborList& nl = sim.neighbors;
+    std::size_t touching = 0;
+    for (std::size_t k = 0; k < nl.size(); ++k) touching += nl.touching[k];
+    EXPECT_GT(touching, 5u);
+    for (std::uint32_t p = 0; p < ps.size(); ++p) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", particle " << p);
+      Vec3 f, t;
+      for (std::uint32_t e = bs.adj_start[p]; e < bs.adj_start[p + 1]; ++e) {
+        const std::uint32_t b = bs.adj[e] >> 1;
+        if (bs.adj[e] & 1u) {
+          f -= bs.force_i[b];
+          t += bs.moment_j[b];
+        } else {
+          f += bs.force_i[b];
+          t += bs.moment_i[b];
+        }
+      }
+      for (std::uint32_t k = nl.start[p]; k < nl.start[p + 1]; ++k) {
+        if (!nl.touching[k]) continue;
+        f += nl.force_i[k];
+        t += nl.moment_i[k];
+      }
+      for (std::uint32_t e = nl.by_j_start[p]; e < nl.by_j_start[p + 1]; ++e) {
+        const std::uint32_t k = nl.by_j[e];
+        if (!nl.touching[k]) continue;
+        f -= nl.force_i[k];
+        t += nl.moment_j[k];
+      }
+      EXPECT_TRUE(ps.f[p] == f) << ps.f[p].x << " " << f.x;
+      EXPECT_TRUE(ps.torque[p] == t) << ps.torque[p].x << " " << t.x;
+    }
+  }
+}

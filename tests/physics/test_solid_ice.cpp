@@ -274,10 +274,10 @@ TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
 
 TEST(WaterKernel, EveryParticleGetsTheWaterLawsLoads) {
   // The Simulation's water loads against the closed form of the prism law, written out here, for
-  // every particle of a block-structured store: dry, partly and wholly submerged prisms, a sphere
-  // among them, the last partial block of eight, with 1 to 3 threads (tolerance 1e-12 relative:
-  // the two forms may fuse multiply-adds differently). No bonds and no contacts: after prepare() a
-  // particle's force is its water load with the added masses.
+  // every particle: dry, partly and wholly submerged prisms and a sphere among them (whose load is
+  // the sphere law's with its added mass), with 1 to 3 threads (tolerance 1e-12 relative: the two
+  // forms may fuse multiply-adds differently). The particles lie apart, with no bonds and no
+  // contacts: after prepare() a particle's force is its water load with the added masses.
   ForceParallel threaded;
   constexpr double d = kH, area = 0.9 * d * d;
   for (int threads = 1; threads <= 3; ++threads) {
