@@ -272,7 +272,7 @@ TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
   }
 }
 
-TEST(WaterKernel, EveryParticleGetsTheWaterLawsLoads) {
+TEST(SolidIce, TheSimulationGivesEveryParticleTheWaterLawsLoads) {
   // The Simulation's water loads against the closed form of the prism law, written out here, for
   // every particle: dry, partly and wholly submerged prisms and a sphere among them (whose load is
   // the sphere law's with its added mass), with 1 to 3 threads (tolerance 1e-12 relative: the two

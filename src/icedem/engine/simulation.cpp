@@ -87,6 +87,8 @@ void Simulation::prepare() {
   rebuild_neighbors();
   for (auto& s : structures) s.slots.assign(n * static_cast<std::size_t>(s.max_hits()), WallSlot{});
   block_sums_.assign(2 * ((n + reduction_block - 1) / reduction_block + 1), Vec3{});
+  in_contact_as_i_.assign(n, 0);
+  in_contact_as_j_.assign(n, 0);
   use_threads();
   if (dt_ <= 0.0) dt_ = auto_time_step(*this).dt;
   compute_loads(0.0);  // loads at the initial state, with no increment of the stored springs
@@ -605,11 +607,6 @@ void Simulation::compute_contact_loads(double dt) {
   NeighborList& nl = neighbors;
   const LinearContactLaw law = params_.contact;
   const std::size_t np = nl.size();
-  const std::size_t n = ps.size();
-  if (in_contact_as_i_.size() != n) {  // the first step: never resized inside a later one
-    in_contact_as_i_.assign(n, 0);
-    in_contact_as_j_.assign(n, 0);
-  }
   std::uint8_t* const as_i = in_contact_as_i_.data();
   std::uint8_t* const as_j = in_contact_as_j_.data();
 #pragma omp parallel for schedule(static) num_threads(team_) if (np >= parallel_min_items())
