@@ -213,6 +213,34 @@ TEST(Contact, HistoryOfAPairThatSeparatesOnARebuildStepIsDropped) {
   EXPECT_EQ(sim.particles.f[1].z, 0.0);
 }
 
+TEST(Integration, TheNeighbourListIsRebuiltWhenTheFarthestMoverPassesHalfTheSkin) {
+  // The drift takes the largest displacement since the last build (eight particles at a time in
+  // SIMD lanes, the rest one by one). 19 far-apart spheres at rest but one, which moves 7e-5 m a
+  // step; with a skin of 0.01 m the list is rebuilt when it has gone more than 0.005 m: after
+  // steps 72 and 144 (71.4 and 142.9 steps' travel), whether the mover is in a full block (5)
+  // or the last, partial one (17), for 1 and 2 threads.
+  ForceParallel threaded;
+  for (int threads = 1; threads <= 2; ++threads) {
+    for (int mover : {5, 17}) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", mover " << mover);
+      SimulationParams prm = no_gravity();
+      prm.threads = threads;
+      prm.skin = 0.01;
+      Simulation sim(prm);
+      for (int p = 0; p < 19; ++p) sim.particles.add({p * 1.0, 0.0, 0.0}, 0.5 * kD, kRho);
+      sim.particles.v[mover] = {0.0, 0.7, 0.0};
+      sim.set_dt(1e-4);
+      sim.prepare();
+      ASSERT_EQ(sim.neighbors.builds(), 1u);
+      for (int k = 1; k <= 150; ++k) {
+        sim.step();
+        const std::uint64_t expected = 1u + (k >= 72 ? 1u : 0u) + (k >= 144 ? 1u : 0u);
+        ASSERT_EQ(sim.neighbors.builds(), expected) << "after step " << k;
+      }
+    }
+  }
+}
+
 TEST(Integration, EveryParticleOfABlockFallsAndSpinsAsInClosedForm) {
   // The kicks and the drift take eight particles at a time in SIMD lanes (the rest one by one).
   // 19 free, far-apart spheres under gravity (two full blocks and a partial one), some with held

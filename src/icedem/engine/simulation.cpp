@@ -6,6 +6,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -99,10 +100,11 @@ void Simulation::step() {
   if (!prepared_) prepare();
   use_threads();
   StageClock clock(profile ? &stage_times : nullptr);
-  kick_drift();  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
+  // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
+  const double moved2 = kick_drift();
   for (auto& s : structures) s.position += s.velocity * dt_;
   clock.lap(StageTimes::integration);
-  if (neighbors.needs_rebuild(particles)) rebuild_neighbors();
+  if (neighbors.needs_rebuild(moved2)) rebuild_neighbors();
   clock.lap(StageTimes::neighbors);
   time_ += dt_;
   ++step_;
@@ -376,13 +378,20 @@ inline BVec broadcast(const Vec3& a) { return {Batch(a.x), Batch(a.y), Batch(a.z
 // the same operations as the particle-by-particle loop, which takes the rest: a block with a
 // rotation too large for the series, the last partial block, other builds). Blocks are the unit
 // of work sharing, so every particle takes the same path for any thread count.
-void Simulation::kick_drift() {
+// The drift also takes the largest squared displacement since the last neighbour build (a maximum
+// is exact in any order), which the neighbour list's rebuild test needs.
+double Simulation::kick_drift() {
   ParticleStore& ps = particles;
   const std::size_t n = ps.size();
   const double h = 0.5 * dt_, dt = dt_;
   const Vec3 g = params_.gravity;
   const std::size_t blocks = (n + kLanes - 1) / kLanes;
-#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
+  const std::vector<Vec3>& built = neighbors.positions_at_build();
+  const bool tracked = built.size() == n;  // otherwise the list is rebuilt anyway
+  double worst = tracked ? 0.0 : std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(max      \
+                                                    : worst) \
+    num_threads(team_) if (n >= parallel_min_items())
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t p0 = blk * kLanes, p1 = std::min(n, p0 + kLanes);
 #if defined(__AVX512F__)
@@ -400,6 +409,7 @@ void Simulation::kick_drift() {
         x += v * dt;
         store8(&ps.x[p0], x);
         store8(&ps.q[p0], normalized(quat_from_small_rotation_vector(phi) * load8(&ps.q[p0])));
+        if (tracked) worst = std::max(worst, _mm512_reduce_max_pd(norm2(x - load8(&built[p0]))));
         continue;
       }
     }
@@ -409,8 +419,10 @@ void Simulation::kick_drift() {
       add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
       ps.x[p] += ps.v[p] * dt;
       ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
+      if (tracked) worst = std::max(worst, norm2(ps.x[p] - built[p]));
     }
   }
+  return worst;
 }
 
 void Simulation::kick() {

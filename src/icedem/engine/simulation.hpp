@@ -127,7 +127,8 @@ class Simulation {
  private:
   friend struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state
   void use_threads();
-  void kick_drift();
+  // Returns the largest squared displacement of a particle since the last neighbour build.
+  [[nodiscard]] double kick_drift();
   class StageClock;
   void compute_loads(double dt_increment, StageClock* clock = nullptr);
   void compute_bond_loads(double dt_increment);

@@ -19,7 +19,7 @@ double NeighborList::max_displacement2(const ParticleStore& ps) const {
 }
 
 bool NeighborList::needs_rebuild(const ParticleStore& ps) const {
-  return max_displacement2(ps) > 0.25 * skin_ * skin_;
+  return needs_rebuild(max_displacement2(ps));
 }
 
 void NeighborList::bin_particles(const ParticleStore& ps) {

@@ -47,6 +47,13 @@ class NeighborList {
   // Largest squared displacement of any particle since the last build (parallel, exact).
   [[nodiscard]] double max_displacement2(const ParticleStore& ps) const;
   [[nodiscard]] bool needs_rebuild(const ParticleStore& ps) const;
+  // The same test on a largest squared displacement that the caller took (the Simulation takes it
+  // in its drift, from positions_at_build()).
+  [[nodiscard]] bool needs_rebuild(double max_displacement2) const {
+    return max_displacement2 > 0.25 * skin_ * skin_;
+  }
+  // The positions of the last build (one per particle; empty before the first build).
+  [[nodiscard]] const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
 
   // Rebuilds the pair list for the particles' current positions, keeping contact history.
   void build(const ParticleStore& ps);
