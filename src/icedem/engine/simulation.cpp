@@ -6,11 +6,11 @@
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
-#include <limits>
 #include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 
 #include "icedem/core/parallel.hpp"
