@@ -96,6 +96,12 @@ constexpr BasicVec3<T> select(const M& c, const BasicVec3<T>& a, const BasicVec3
   return {select(c, a.x, b.x), select(c, a.y, b.y), select(c, a.z, b.z)};
 }
 
+// a with every component broadcast to T (a itself for T = double).
+template <class T>
+constexpr BasicVec3<T> splat(const Vec3& a) {
+  return {T(a.x), T(a.y), T(a.z)};
+}
+
 // Component of a perpendicular to the unit vector n.
 constexpr Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
 

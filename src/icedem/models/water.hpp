@@ -12,12 +12,15 @@
 
 namespace icedem {
 
-struct WaterLoad {
-  Vec3 force;        // [N]
-  Vec3 moment;       // about the sphere's centre [N m]
-  double submerged;  // submerged fraction of the sphere's (or prism's) volume [-]
-  double volume;     // submerged volume [m^3]
+// T is double, or a SIMD batch of doubles (one particle per lane).
+template <class T>
+struct BasicWaterLoad {
+  BasicVec3<T> force;   // [N]
+  BasicVec3<T> moment;  // about the sphere's centre [N m]
+  T submerged;          // submerged fraction of the sphere's (or prism's) volume [-]
+  T volume;             // submerged volume [m^3]
 };
+using WaterLoad = BasicWaterLoad<double>;
 
 struct WaterLaw {
   double density = 1000.0;        // rho_w [kg/m^3]
@@ -73,16 +76,31 @@ struct WaterLaw {
   // the rotational drag is the sphere's, with the prism's submerged fraction.
   [[nodiscard]] WaterLoad prism_load(double area, double r, double centre_z, const Vec3& v,
                                      const Vec3& w, const Vec3& g) const {
-    const double depth = level - (centre_z - 0.5 * prism_height);
+    const double depth = prism_immersion(centre_z);
     if (depth <= 0.0) return {{}, {}, 0.0, 0.0};
-    const double wet = std::min(depth, prism_height);
-    const double vol = area * wet;
-    WaterLoad out{-density * vol * g, {}, wet / prism_height, vol};
-    const Vec3 u = v - current;
-    const double c = 0.5 * density * drag * norm(u);
-    const double side = c * std::sqrt(area) * wet, bottom = c * area;
-    out.force -= Vec3{side * u.x, side * u.y, bottom * u.z};
-    const double r2 = r * r;
+    return wet_prism_load(area, r, depth, v, w, g);
+  }
+  // The immersion of a prism's bottom face below the water level (negative: above it) [m].
+  template <class T>
+  [[nodiscard]] T prism_immersion(const T& centre_z) const {
+    return level - (centre_z - 0.5 * prism_height);
+  }
+  // prism_load's terms at a positive immersion `depth`; the Simulation also evaluates them on
+  // SIMD batches of particles (T a batch of doubles), with the same operations.
+  template <class T>
+  [[nodiscard]] BasicWaterLoad<T> wet_prism_load(const T& area, const T& r, const T& depth,
+                                                 const BasicVec3<T>& v, const BasicVec3<T>& w,
+                                                 const Vec3& g) const {
+    using std::min;
+    using std::sqrt;
+    const T wet = min(depth, T(prism_height));
+    const T vol = area * wet;
+    BasicWaterLoad<T> out{-density * vol * splat<T>(g), {}, wet / prism_height, vol};
+    const BasicVec3<T> u = v - splat<T>(current);
+    const T c = 0.5 * density * drag * norm(u);
+    const T side = c * sqrt(area) * wet, bottom = c * area;
+    out.force -= BasicVec3<T>{side * u.x, side * u.y, bottom * u.z};
+    const T r2 = r * r;
     out.moment = -(0.5 * density * rotational_drag * r2 * r2 * r * out.submerged * norm(w)) * w;
     return out;
   }
