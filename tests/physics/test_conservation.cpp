@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
 #include <random>
 
 #include "icedem/core/parallel.hpp"
@@ -238,6 +239,45 @@ TEST(Integration, TheNeighbourListIsRebuiltWhenTheFarthestMoverPassesHalfTheSkin
         ASSERT_EQ(sim.neighbors.builds(), expected) << "after step " << k;
       }
     }
+  }
+}
+
+TEST(Integration, TheDriftsDisplacementIsTheNeighbourListsBitForBit) {
+  // The drift's largest squared displacement (SIMD blocks and the particle loop) equals the
+  // neighbour list's own max_displacement2 exactly, on every step without a rebuild: 37 free
+  // spheres (four full blocks and a partial one) with random velocities, one spinning fast enough
+  // that its block takes the particle loop and one held still, for 1 and 2 threads.
+  ForceParallel threaded;
+  for (int threads = 1; threads <= 2; ++threads) {
+    SCOPED_TRACE(::testing::Message() << "threads " << threads);
+    SimulationParams prm = no_gravity();
+    prm.threads = threads;
+    prm.skin = 0.02;
+    Simulation sim(prm);
+    std::mt19937_64 gen(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int p = 0; p < 37; ++p) {
+      sim.particles.add({p * 1.0, 0.0, 0.0}, 0.5 * kD, kRho);
+      sim.particles.v[p] = Vec3{u(gen), u(gen), u(gen)} * 0.3;
+    }
+    sim.particles.w[20] = {0.0, 0.0, 1000.0};
+    sim.particles.held[9] = dof::all;
+    sim.particles.v[9] = {};
+    sim.set_dt(1e-4);
+    sim.prepare();
+    EXPECT_EQ(sim.drift_displacement2(), 0.0);
+    int compared = 0;
+    for (int k = 1; k <= 600; ++k) {
+      const std::uint64_t builds = sim.neighbors.builds();
+      sim.step();
+      if (sim.neighbors.builds() != builds) continue;  // rebuilt: the list's reference moved
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(sim.drift_displacement2()),
+                std::bit_cast<std::uint64_t>(sim.neighbors.max_displacement2(sim.particles)))
+          << "after step " << k;
+      ++compared;
+    }
+    EXPECT_GT(compared, 500);
+    EXPECT_GT(sim.neighbors.builds(), 2u);  // and it was rebuilt along the way
   }
 }
 

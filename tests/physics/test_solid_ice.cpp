@@ -275,15 +275,20 @@ TEST(SolidIce, ARandomSheetTakesItsMeasuredRigidityForThePlateAddedMass) {
 TEST(SolidIce, TheSimulationGivesEveryParticleTheWaterLawsLoads) {
   // The Simulation's water loads against the closed form of the prism law, written out here, for
   // every particle: dry, partly and wholly submerged prisms and a sphere among them (whose load is
-  // the sphere law's with its added mass), with 1 to 3 threads (tolerance 1e-12 relative: the two
-  // forms may fuse multiply-adds differently). The particles lie apart, with no bonds and no
-  // contacts: after prepare() a particle's force is its water load with the added masses.
+  // the sphere law's with its added mass), with and without added masses, with 1 to 3 threads
+  // (tolerance 1e-12 relative: the two forms may fuse multiply-adds differently). Every block of
+  // eight (the SIMD blocks 0-7 and 16-23, the block 8-15 with the sphere, which takes the particle
+  // loop, and the partial block 24-26) holds prisms in more than one state of immersion. The
+  // particles lie apart, with no bonds and no contacts: after prepare() a particle's force is its
+  // water load with the added masses.
   ForceParallel threaded;
   constexpr double d = kH, area = 0.9 * d * d;
-  for (int threads = 1; threads <= 3; ++threads) {
+  for (int run = 0; run < 6; ++run) {
+    const int threads = 1 + run % 3;
+    const bool added = run < 3;
     SimulationParams prm = floating_params(d);
-    prm.water.added_mass = 0.5;
-    prm.water.plate_added_mass = 2.0;
+    prm.water.added_mass = added ? 0.5 : 0.0;
+    prm.water.plate_added_mass = added ? 2.0 : 0.0;
     prm.water.current = {0.02, -0.01, 0.0};
     prm.threads = threads;
     Simulation sim(prm);
@@ -292,7 +297,7 @@ TEST(SolidIce, TheSimulationGivesEveryParticleTheWaterLawsLoads) {
     auto& ps = sim.particles;
     for (int p = 0; p < 27; ++p) {
       // centres from 1.5 d under the water to 1.5 d above it: every state of immersion
-      const double z = (static_cast<double>(p % 9) / 8.0 - 0.5) * 3.0 * d;
+      const double z = (static_cast<double>(4 * p % 9) / 8.0 - 0.5) * 3.0 * d;
       ps.add({3.0 * d * p, 0.0, z}, 0.5 * d, kRho);
       ps.cell_area[p] = p == 12 ? 0.0 : area;  // particle 12: a sphere
       ps.m[p] = p == 12 ? ps.m[p] : kRho * area * d;
@@ -306,7 +311,8 @@ TEST(SolidIce, TheSimulationGivesEveryParticleTheWaterLawsLoads) {
     const Vec3 g = prm.gravity;
     int dry = 0, partly = 0, wholly = 0;
     for (std::uint32_t p = 0; p < ps.size(); ++p) {
-      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", particle " << p);
+      SCOPED_TRACE(::testing::Message()
+                   << "threads " << threads << ", added masses " << added << ", particle " << p);
       const double m = ps.m[p];
       Vec3 f, t;
       if (p == 12) {

@@ -101,10 +101,10 @@ void Simulation::step() {
   use_threads();
   StageClock clock(profile ? &stage_times : nullptr);
   // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
-  const double moved2 = kick_drift();
+  moved2_ = kick_drift();
   for (auto& s : structures) s.position += s.velocity * dt_;
   clock.lap(StageTimes::integration);
-  if (neighbors.needs_rebuild(moved2)) rebuild_neighbors();
+  if (neighbors.needs_rebuild(moved2_)) rebuild_neighbors();
   clock.lap(StageTimes::neighbors);
   time_ += dt_;
   ++step_;
@@ -336,6 +336,10 @@ inline void add_masked(BVec& v, const BVec& dv, const std::uint8_t* held, std::u
   v.z = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 2)), v.z + dv.z, v.z);
 }
 inline BVec broadcast(const Vec3& a) { return {Batch(a.x), Batch(a.y), Batch(a.z)}; }
+// fused_norm2 (math/vec3.hpp) lane by lane, with the same fused multiply-adds.
+inline Batch fused_norm2(const BVec& a) {
+  return _mm512_fmadd_pd(a.z, a.z, _mm512_fmadd_pd(a.y, a.y, _mm512_mul_pd(a.x, a.x)));
+}
 #endif
 }  // namespace
 
@@ -374,7 +378,11 @@ double Simulation::kick_drift() {
         x += v * dt;
         store8(&ps.x[p0], x);
         store8(&ps.q[p0], normalized(quat_from_small_rotation_vector(phi) * load8(&ps.q[p0])));
-        if (tracked) worst = std::max(worst, _mm512_reduce_max_pd(norm2(x - load8(&built[p0]))));
+        if (tracked) {
+          // a NaN lane counts as 0, as std::max(worst, NaN) leaves it out in the particle loop
+          const Batch d2 = fused_norm2(x - load8(&built[p0]));
+          worst = std::max(worst, _mm512_reduce_max_pd(xsimd::select(d2 == d2, d2, Batch(0.0))));
+        }
         continue;
       }
     }
@@ -384,7 +392,7 @@ double Simulation::kick_drift() {
       add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
       ps.x[p] += ps.v[p] * dt;
       ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
-      if (tracked) worst = std::max(worst, norm2(ps.x[p] - built[p]));
+      if (tracked) worst = std::max(worst, fused_norm2(ps.x[p] - built[p]));
     }
   }
   return worst;

@@ -119,15 +119,20 @@ class Simulation {
   [[nodiscard]] MemoryUse memory_use() const;
   [[nodiscard]] Vec3 linear_momentum() const;
   [[nodiscard]] Vec3 angular_momentum() const;  // about the origin
-  // Lanes of the SIMD batches the bond loop and the kicks use (8 with AVX-512; the build's).
+  // Lanes of the SIMD batches the bond loop, the kicks and the water loads use (8 with AVX-512;
+  // the build's).
   [[nodiscard]] static int simd_lanes();
+  // The largest squared displacement of a particle since the last neighbour build, as the last
+  // step's drift took it (before that step's rebuild, if any) [m^2]; 0 before the first step.
+  [[nodiscard]] double drift_displacement2() const { return moved2_; }
   // FNV-1a hash of positions and velocities (bit patterns), for determinism checks.
   [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
   friend struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state
   void use_threads();
-  // Returns the largest squared displacement of a particle since the last neighbour build.
+  // Returns the largest squared displacement of a particle since the last neighbour build
+  // (+inf when the list holds no positions for these particles: it must be rebuilt).
   [[nodiscard]] double kick_drift();
   class StageClock;
   void compute_loads(double dt_increment, StageClock* clock = nullptr);
@@ -143,6 +148,7 @@ class Simulation {
   double time_ = 0.0;
   double dt_ = 0.0;
   std::uint64_t step_ = 0;
+  double moved2_ = 0.0;  // drift_displacement2()
   bool prepared_ = false;
   int team_ = 1;  // threads of the step's parallel loops (use_threads)
   // scratch reused every step (no allocation while stepping)

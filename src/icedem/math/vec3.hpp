@@ -84,6 +84,13 @@ inline T norm(const BasicVec3<T>& a) {
   using std::sqrt;
   return sqrt(norm2(a));
 }
+// |a|^2 with its multiply-adds written out (z z + (y y + x x), each fused), so that a SIMD batch
+// form with the same fused operations rounds alike whatever the compiler contracts (the
+// Simulation's drift has one; xsimd's own fma is not fused on every architecture: on AVX-512 it
+// is a multiply and an add, which the compiler may contract either way).
+inline double fused_norm2(const Vec3& a) {
+  return std::fma(a.z, a.z, std::fma(a.y, a.y, a.x * a.x));
+}
 inline bool is_finite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }

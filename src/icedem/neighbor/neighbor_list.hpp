@@ -44,7 +44,8 @@ class NeighborList {
                       old_pair_j_, old_xi_);
   }
 
-  // Largest squared displacement of any particle since the last build (parallel, exact).
+  // Largest squared displacement of any particle since the last build (parallel, exact; each
+  // particle's as fused_norm2, which the Simulation's drift takes bit for bit alike).
   [[nodiscard]] double max_displacement2(const ParticleStore& ps) const;
   [[nodiscard]] bool needs_rebuild(const ParticleStore& ps) const;
   // The same test on a largest squared displacement that the caller took (the Simulation takes it
