@@ -14,7 +14,8 @@ double NeighborList::max_displacement2(const ParticleStore& ps) const {
 #pragma omp parallel for schedule(static) reduction(max      \
                                                     : worst) \
     num_threads(team_size(threads_)) if (n >= parallel_min_items())
-  for (std::size_t p = 0; p < n; ++p) worst = std::max(worst, fused_norm2(ps.x[p] - x_at_build_[p]));
+  for (std::size_t p = 0; p < n; ++p)
+    worst = std::max(worst, fused_norm2(ps.x[p] - x_at_build_[p]));
   return worst;
 }
 
