@@ -128,6 +128,19 @@ TEST(TimeStep, NonFiniteStateStopsTheRunNamingStepAndParticle) {
     const std::string what = e.what();
     EXPECT_NE(what.find("particle 0 (2 particle(s) in all)"), std::string::npos) << what;
   }
+  // an infinite position makes the drift's displacement infinite and asks for a neighbour
+  // rebuild, whose cell grid it would make unbounded: the rebuild stops the run first
+  auto far = two_spheres(no_gravity(), 0.2, false);
+  far->prepare();
+  for (int s = 0; s < 10; ++s) far->step();
+  far->particles.x[1].x = std::numeric_limits<double>::infinity();
+  try {
+    far->step();
+    FAIL() << "the run should have stopped";
+  } catch (const NonFiniteState& e) {
+    EXPECT_EQ(e.step(), 11u);
+    EXPECT_EQ(e.particle(), 1u);
+  }
 }
 
 TEST(TimeStep, ChooseTimeStepSetsTheAutomaticOrTheRequestedStep) {

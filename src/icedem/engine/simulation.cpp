@@ -104,10 +104,10 @@ void Simulation::step() {
   moved2_ = kick_drift();
   for (auto& s : structures) s.position += s.velocity * dt_;
   clock.lap(StageTimes::integration);
-  if (neighbors.needs_rebuild(moved2_)) rebuild_neighbors();
-  clock.lap(StageTimes::neighbors);
   time_ += dt_;
   ++step_;
+  if (neighbors.needs_rebuild(moved2_)) rebuild_neighbors();
+  clock.lap(StageTimes::neighbors);
   // bonds first: a bond broken now is already a plain contact in this step
   compute_loads(dt_, &clock);
   kick();  // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
@@ -116,6 +116,10 @@ void Simulation::step() {
 }
 
 void Simulation::rebuild_neighbors() {
+  // a non-finite position would make the list's cell grid unbounded: stop, naming the particle
+  for (const Vec3& x : particles.x) {
+    if (!is_finite(x)) report_non_finite();
+  }
   neighbors.build(particles);
   BondStore& bs = bonds;
   NeighborList& nl = neighbors;
