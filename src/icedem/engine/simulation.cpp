@@ -339,7 +339,6 @@ inline void add_masked(BVec& v, const BVec& dv, const std::uint8_t* held, std::u
   v.y = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 1)), v.y + dv.y, v.y);
   v.z = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 2)), v.z + dv.z, v.z);
 }
-inline BVec broadcast(const Vec3& a) { return {Batch(a.x), Batch(a.y), Batch(a.z)}; }
 // fused_norm2 (math/vec3.hpp) lane by lane, with the same fused multiply-adds.
 inline Batch fused_norm2(const BVec& a) {
   return _mm512_fmadd_pd(a.z, a.z, _mm512_fmadd_pd(a.y, a.y, _mm512_mul_pd(a.x, a.x)));
@@ -370,7 +369,7 @@ double Simulation::kick_drift() {
 #if defined(__AVX512F__)
     if (p1 - p0 == kLanes) {
       BVec v = load8(&ps.v[p0]), w = load8(&ps.w[p0]);
-      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + broadcast(g)) * h,
+      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + splat<Batch>(g)) * h,
                  &ps.held[p0], dof::tx);
       add_masked(w, load8(&ps.torque[p0]) * (Batch::load_unaligned(&ps.inv_i[p0]) * h),
                  &ps.held[p0], dof::rx);
@@ -417,7 +416,7 @@ void Simulation::kick() {
 #if defined(__AVX512F__)
     if (p1 - p0 == kLanes) {
       BVec v = load8(&ps.v[p0]), w = load8(&ps.w[p0]);
-      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + broadcast(g)) * h,
+      add_masked(v, (load8(&ps.f[p0]) * Batch::load_unaligned(&ps.inv_m[p0]) + splat<Batch>(g)) * h,
                  &ps.held[p0], dof::tx);
       add_masked(w, load8(&ps.torque[p0]) * (Batch::load_unaligned(&ps.inv_i[p0]) * h),
                  &ps.held[p0], dof::rx);
@@ -463,7 +462,7 @@ void Simulation::apply_water_loads() {
         BVec f = load8(&ps.f[p0]) + select(dry, BVec{}, l.force);
         store8(&ps.torque[p0], load8(&ps.torque[p0]) + select(dry, BVec{}, l.moment));
         const Batch m = Batch::load_unaligned(&ps.m[p0]);
-        const BVec weight = m * broadcast(g);
+        const BVec weight = m * splat<Batch>(g);
         const Batch ma = water.added_mass * water.density * l.volume;
         const Batch mz = ma + water.plate_added_mass * water.density * l.volume;
         const BVec total = f + weight;
