@@ -55,8 +55,6 @@ expect "key 'bond.weibull_modulus': missing required value" check "$scenario" "$
 expect "key 'bond.strength_cv': 0.7 is outside \(0, 0.5\]" check "$scenario" --set bond.strength_distribution=normal --set bond.strength_cv=0.7
 expect "key 'bond.strength_cv': applies only to bond.strength_distribution = \"normal\", not \"weibull\"" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=5 --set bond.strength_cv=0.1
 expect "key 'bond.weibull_modulus': applies only to bond.strength_distribution = \"weibull\", not \"constant\"" check "$scenario" --set bond.weibull_modulus=5
-# several random layers need equal spheres (larger ones would overlap the ones above them)
-expect "key 'ice.size_dispersion': a random sheet of 2 layers \(h / D = 2\) needs equal spheres" check "$scenario" --set ice.packing=random --set ice.particle_diameter=0.016 --set ice.size_dispersion=0.2
 expect "cannot open the scenario file" check "$work/no-such-file.toml"
 # `run` validates before it creates anything
 expect "key 'ice.thicknes'" run "$work/typo.toml" --out "$work/never"

@@ -49,7 +49,7 @@ assert abs(sum(s["seconds"] for s in stages.values()) - p["seconds"]) <= 1e-9 * 
 assert all(s["seconds"] >= 0 for s in stages.values())
 assert p["steps"] == summary["steps"] and p["particles"] == summary["particles"]
 m = summary["memory"]  # in every summary: bytes by store, per particle and per bond, the peak
-assert m["bytes_per_particle"] >= 221 and m["bytes_per_bond"] >= 173, m
+assert m["bytes_per_particle"] >= 221 and m["bytes_per_bond"] >= 181, m
 assert m["total_bytes"] == sum(m[k + "_bytes"] for k in ("particles", "bonds", "neighbors",
                                                           "structures", "other")), m
 assert m["peak_resident_bytes"] >= m["total_bytes"], m

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "icedem/generate/bonding.hpp"
 #include "icedem/models/parallel_bond.hpp"
 #include "support.hpp"
 
@@ -133,6 +134,72 @@ TEST(Bond, BrokenPairFallsBackToFrictionalContact) {
   EXPECT_GT(sim->particles.f[1].x, 0.0);  // compressed: pushed back
   EXPECT_NEAR(sim->particles.f[1].x, kKn * (kD - sim->particles.x[1].x), 1e-6);
   EXPECT_EQ(max_pull, 0.0);  // never pulled
+}
+
+// Spheres bonded while they overlap by delta0 (a random sheet's columns of larger spheres): the
+// contact spring beside the bond acts on the overlap beyond delta0, before and after the bond
+// breaks, so that the pair starts free of stress.
+TEST(Bond, SpheresBondedWhileOverlappingStartFreeOfStress) {
+  constexpr double kDistance = 0.8 * kD;  // delta0 = 0.2 D
+  auto sim = two_spheres(bond_params(), kDistance, false);
+  const double offset = installation_overlap(sim->particles, 0, 1, 1e-6 * kD);
+  EXPECT_NEAR(offset, 0.2 * kD, 1e-15);
+  sim->bonds.add(0, 1, kR, offset);
+  sim->set_dt(1e-6);
+  sim->prepare();
+  for (int s = 0; s < 1000; ++s) sim->step();
+  // without the offset the contact would push them apart with Kn delta0 = 16 kN
+  EXPECT_EQ(sim->particles.f[1], Vec3{});
+  EXPECT_EQ(sim->particles.v[1], Vec3{});
+  EXPECT_EQ(sim->particles.x[1].x, kDistance);
+  EXPECT_TRUE(sim->breaks.empty());
+}
+
+TEST(Bond, TheContactOfAnOverlappingBondActsOnTheOverlapBeyondItsOffsetIntactOrBroken) {
+  constexpr double kDistance = 0.8 * kD, kOffset = 0.2 * kD, kExtra = 1e-5;  // pushed 10 um closer
+  for (const bool broken : {false, true}) {
+    SCOPED_TRACE(broken ? "broken bond: a plain contact" : "intact bond");
+    auto sim = two_spheres(bond_params(), kDistance - kExtra, false);
+    sim->bonds.add(0, 1, kR, kOffset);
+    if (broken) sim->bonds.state[0] = BondState::broken;
+    sim->set_dt(1e-6);
+    sim->prepare();  // the loads at the start: the bond's incremental springs hold nothing yet
+    EXPECT_NEAR(sim->particles.f[1].x, kKn * kExtra, 1e-9 * kKn * kExtra);
+    EXPECT_NEAR(sim->particles.f[0].x, -kKn * kExtra, 1e-9 * kKn * kExtra);
+  }
+  // a broken pair overlapping by less than its offset does not touch
+  auto sim = two_spheres(bond_params(), kDistance + kExtra, false);
+  sim->bonds.add(0, 1, kR, kOffset);
+  sim->bonds.state[0] = BondState::broken;
+  sim->set_dt(1e-6);
+  sim->prepare();
+  EXPECT_EQ(sim->particles.f[1], Vec3{});
+  for (int s = 0; s < 100; ++s) sim->step();
+  EXPECT_EQ(sim->particles.v[1], Vec3{});
+  EXPECT_EQ(sim->energies().contact, 0.0);  // nor does it store energy
+  // after a neighbour rebuild that moves the pair's index in the list, the pair keeps its
+  // offset: particles 0 and 1 (a pair before it in the list) part, and pair (2, 3) moves to
+  // index 0
+  Simulation moved(bond_params());
+  moved.particles.add({0.0, 5.0 * kD, 0.0}, 0.5 * kD, kRho);
+  moved.particles.add({1.02 * kD, 5.0 * kD, 0.0}, 0.5 * kD, kRho);
+  moved.particles.add({0.0, 0.0, 0.0}, 0.5 * kD, kRho);
+  moved.particles.add({kDistance - kExtra, 0.0, 0.0}, 0.5 * kD, kRho);
+  moved.bonds.add(2, 3, kR, kOffset);
+  moved.bonds.state[0] = BondState::broken;
+  moved.set_dt(1e-6);
+  moved.prepare();
+  ASSERT_EQ(moved.neighbors.size(), 2u);
+  EXPECT_EQ(moved.bonds.pair[0], 1u);
+  EXPECT_NEAR(moved.particles.f[3].x, kKn * kExtra, 1e-9 * kKn * kExtra);
+  moved.particles.x[1].y += 10.0 * kD;
+  moved.rebuild_neighbors();
+  ASSERT_EQ(moved.neighbors.size(), 1u);
+  EXPECT_EQ(moved.bonds.pair[0], 0u);
+  moved.step();
+  EXPECT_NEAR(moved.particles.f[3].x, kKn * kExtra, 1e-3 * kKn * kExtra);
+  EXPECT_NEAR(moved.energies().contact, 0.5 * kKn * kExtra * kExtra,
+              1e-2 * 0.5 * kKn * kExtra * kExtra);
 }
 
 TEST(Bond, CantileverTipDeflectionMatchesDiscreteBeam) {

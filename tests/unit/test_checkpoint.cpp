@@ -27,6 +27,7 @@ namespace {
 struct SceneOptions {
   int columns = 16, rows = 12;
   double strength = 0.4e6;  // bond tensile and shear strength [Pa]
+  double dispersion = 0.0;  // size dispersion: neighbours overlap, their bonds carry offsets
   int threads = 0;
   std::string cone_name = "cone";
 };
@@ -47,6 +48,7 @@ std::unique_ptr<Simulation> pushed_sheet(const SceneOptions& o = {}) {
   s.width = o.rows * kD;
   s.thickness = kD;
   s.diameter = kD;
+  s.size_dispersion = o.dispersion;
   s.origin = {0.0, -0.5 * (o.rows - 1) * kD, 0.0};
   const SheetInfo info = make_sheet(s, sim->particles);
   bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * kD);
@@ -234,6 +236,19 @@ void expect_refused(const fs::path& ck, Simulation& sim, const std::vector<std::
 
 TEST_F(Checkpoint, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
   expect_resume_identity({}, {}, 600, 1200, true);
+}
+
+TEST_F(Checkpoint, ResumeWithBondContactOffsetsIsBitIdentical) {
+  // a size dispersion on the square lattice: neighbours overlap and their bonds keep the overlap
+  // as contact offset, also as plain contacts once broken; the resumed run (also in a simulation
+  // used before, whose neighbour list has another layout) must take each pair's own offset
+  SceneOptions o;
+  o.dispersion = 0.1;
+  const auto probe = pushed_sheet(o);
+  std::size_t with_offset = 0;
+  for (double off : probe->bonds.contact_offset) with_offset += off > 0.0 ? 1 : 0;
+  EXPECT_GT(with_offset, probe->bonds.size() / 4);
+  expect_resume_identity(o, o, 600, 1200, true);
 }
 
 TEST_F(Checkpoint, ResumeIsBitIdenticalAcrossThreadCounts) {

@@ -196,6 +196,57 @@ TEST(RandomSheet, EveryColumnIsBondedWithASizeDispersion) {
   EXPECT_EQ(clusters(sh), 1u);
 }
 
+TEST(RandomSheet, OverlappingColumnsBondWithTheirOverlapAsContactOffset) {
+  // a column of spheres of radius r > D/2 overlaps by 2 r - D: its bond carries that as its
+  // contact offset; the layers' own bonds join touching discs and carry none
+  SheetSpec s = random_spec(12 * kD, 10 * kD, 0.2);
+  s.thickness = 2 * kD;
+  const Sheet sh = bonded(s);
+  ASSERT_EQ(sh.info.layers, 2);
+  std::size_t overlapping = 0;
+  for (std::size_t b = 0; b < sh.bonds.size(); ++b) {
+    const std::uint32_t i = sh.bonds.i[b], j = sh.bonds.j[b];
+    if (j == i + sh.info.per_layer) {
+      const double expected = std::max(0.0, 2.0 * sh.ps.r[i] - kD);
+      EXPECT_NEAR(sh.bonds.contact_offset[b], expected > kTol ? expected : 0.0, 1e-15) << b;
+      overlapping += expected > kTol ? 1 : 0;
+    } else {
+      EXPECT_EQ(sh.bonds.contact_offset[b], 0.0) << b;
+    }
+  }
+  EXPECT_GT(overlapping, sh.info.per_layer / 4);  // the case this test is about
+}
+
+TEST(RandomSheet, TwoLayersWithASizeDispersionStartFreeOfStress) {
+  // the layers repeat one pattern at a pitch of D: without the bonds' contact offsets the larger
+  // spheres' contact springs push the layers apart from the first step
+  SheetSpec s = random_spec(12 * kD, 10 * kD, 0.2);
+  s.thickness = 2 * kD;
+  SimulationParams prm = no_gravity();
+  prm.contact = {2.5e6, 2.5e5, 0.2, 0.0};
+  prm.bond = {2.5e6, 2.5e5, 0.16e6, 0.16e6, 0.0};
+  const auto run = [&](bool offsets, double& bound) {
+    Simulation sim(prm);
+    const SheetInfo info = make_sheet(s, sim.particles);
+    bond_sheet(sim.particles, info, sim.bonds, kTol);
+    if (!offsets) std::fill(sim.bonds.contact_offset.begin(), sim.bonds.contact_offset.end(), 0.0);
+    sim.prepare();
+    for (int k = 0; k < 500; ++k) sim.step();
+    double vmax = 0.0, m_min = sim.particles.m.front();
+    for (const Vec3& v : sim.particles.v) vmax = std::max(vmax, norm(v));
+    for (double m : sim.particles.m) m_min = std::min(m_min, m);
+    // what the generator leaves: discs touching to within an overlap of 1e-10 D, six at most
+    // pushing one way for the whole time
+    bound = 6.0 * prm.contact.kn * 1e-10 * kD * sim.time() / m_min;
+    return vmax;
+  };
+  double bound = 0.0;
+  EXPECT_LT(run(true, bound), bound);
+  EXPECT_GT(bound, 0.0);
+  // the case this test is about: without the offsets the overlaps push the layers apart
+  EXPECT_GT(run(false, bound), 1e3 * bound);
+}
+
 TEST(RandomSheet, EdgesHoldTheOutermostParticles) {
   Sheet s = bonded(random_spec(20 * kD, 10 * kD, 0.1));
   const std::size_t n = apply_edge(s.ps, s.info, kD, Edge::x_min, EdgeCondition::held);

@@ -143,7 +143,7 @@ TEST(FlexuralStrength, TakesTheBuiltInFitOfTheSheetsPackingAndScatter) {
   for (const auto& [packing, dispersion, dist, shape] :
        {std::tuple{"random", 0.2, "weibull", 5.0}, std::tuple{"random", 0.2, "constant", 0.0},
         std::tuple{"hexagonal", 0.0, "constant", 0.0}}) {
-    const StrengthFit* fit = find_builtin_fit(packing, dispersion, dist, shape);
+    const StrengthFit* fit = find_builtin_fit(packing, dispersion, dist, shape, 1.0);
     ASSERT_NE(fit, nullptr) << packing << " " << dist;
     EXPECT_EQ(fit->packing, packing);
     const std::string ice =
@@ -156,11 +156,42 @@ TEST(FlexuralStrength, TakesTheBuiltInFitOfTheSheetsPackingAndScatter) {
         << packing << " " << dist;
   }
   // the built-in fits: the square one first, each for its own sheet
-  ASSERT_EQ(builtin_strength_fits().size(), 4u);
+  ASSERT_EQ(builtin_strength_fits().size(), 5u);
   EXPECT_EQ(&builtin_strength_fits().front(), &builtin_strength_fit());
-  EXPECT_EQ(find_builtin_fit("square", 0.0, "constant", 0.0), &builtin_strength_fit());
-  EXPECT_EQ(find_builtin_fit("random", 0.0, "constant", 0.0), nullptr);
-  EXPECT_EQ(find_builtin_fit("random", 0.2, "weibull", 4.0), nullptr);
+  EXPECT_EQ(find_builtin_fit("square", 0.0, "constant", 0.0, 1.0), &builtin_strength_fit());
+  EXPECT_EQ(find_builtin_fit("random", 0.0, "constant", 0.0, 1.0), nullptr);
+  EXPECT_EQ(find_builtin_fit("random", 0.2, "weibull", 4.0, 1.0), nullptr);
+}
+
+TEST(FlexuralStrength, TwoRandomLayersTakeTheFitOfTheirOwnDiameterRatio) {
+  // the faithful sheet's settings at D/h = 1/2: the fit of the two-layer sweep, not the D = h one
+  const StrengthFit* one = find_builtin_fit("random", 0.2, "weibull", 5.0, 1.0);
+  const StrengthFit* two = find_builtin_fit("random", 0.2, "weibull", 5.0, 0.5);
+  ASSERT_NE(one, nullptr);
+  ASSERT_NE(two, nullptr);
+  EXPECT_NE(one, two);
+  EXPECT_EQ(two->min_ratio, 0.5);
+  EXPECT_EQ(two->max_ratio, 0.5);
+  EXPECT_NE(two->source.find("fit-random-weibull5-2layers.json"), std::string::npos) << two->source;
+  // a ratio no fit was made at: the first one for these settings, whose range the error names
+  EXPECT_EQ(find_builtin_fit("random", 0.2, "weibull", 5.0, 1.0 / 3.0), one);
+  std::string text = sheet;
+  text.replace(text.find("thickness = \"32 mm\""), 19, "thickness = \"64 mm\"");
+  text.insert(text.find("[structure]"), "packing = \"random\"\nsize_dispersion = 0.2\n");
+  text += "[bond]\nstrength_distribution = \"weibull\"\nweibull_modulus = 5\n";
+  const Scenario s = parse_scenario(text, "s.toml");
+  EXPECT_DOUBLE_EQ(s.bond.tensile_strength, two->reference_bond_strength / two->at(0.5) * 60.6e3);
+  // three layers: refused, naming both fits' ranges
+  text.replace(text.find("thickness = \"64 mm\""), 19, "thickness = \"96 mm\"");
+  try {
+    (void)parse_scenario(text, "s.toml");
+    ADD_FAILURE() << "D/h = 1/3 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "ice.flexural_strength");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("D / h = 0.3333 is outside"), std::string::npos) << what;
+    EXPECT_NE(what.find("built in as well: 0.5 to 0.5"), std::string::npos) << what;
+  }
 }
 
 TEST(FlexuralStrength, UsesTheFitOfASweepGivenAsIceCalibration) {

@@ -63,7 +63,7 @@ TEST(Memory, ThePerParticleAndPerBondBytesAreTheArraysElements) {
   EXPECT_EQ(ps.memory_bytes(), 221U * 1024U);  // the figure the README quotes
   bs.build_adjacency(ps.size());
   EXPECT_EQ(bs.memory_bytes(),
-            165U * 1024U + held_bytes(bs.adj_start) + held_bytes(bs.adj));  // adj: 8 per bond
+            173U * 1024U + held_bytes(bs.adj_start) + held_bytes(bs.adj));  // adj: 8 per bond
   EXPECT_GE(held_bytes(bs.adj), 8U * 1024U);
 }
 
@@ -75,7 +75,7 @@ TEST(Memory, JsonSplitsTheStoresAndNamesThePeak) {
   EXPECT_EQ(m.bonds, sim->bonds.memory_bytes());
   EXPECT_EQ(m.neighbors, sim->neighbors.memory_bytes());
   EXPECT_GE(m.particles, 221U * sim->particles.size());
-  EXPECT_GE(m.bonds, 173U * sim->bonds.size());
+  EXPECT_GE(m.bonds, 181U * sim->bonds.size());
   EXPECT_GT(m.neighbors, 0U);
   const auto j = memory_json(*sim);
   EXPECT_EQ(j["total_bytes"].get<std::size_t>(), m.total());
@@ -92,7 +92,7 @@ TEST(Memory, APreparedSimulationHoldsNoSpareCapacityInItsStores) {
   auto sim = make_bench_sheet({30, 30, 3, 1});
   ASSERT_EQ(sim->particles.size(), 900U);
   EXPECT_EQ(sim->particles.memory_bytes(), 221U * 900U);
-  EXPECT_EQ(sim->bonds.memory_bytes(), 173U * sim->bonds.size() + 4U * (900U + 1U));
+  EXPECT_EQ(sim->bonds.memory_bytes(), 181U * sim->bonds.size() + 4U * (900U + 1U));
   const std::uint64_t before = sim->state_hash();
   sim->step();  // the step allocates nothing in them
   EXPECT_EQ(sim->particles.memory_bytes(), 221U * 900U);

@@ -180,7 +180,12 @@ SheetInfo cut_specimen(const SheetSpec& beam, double orientation_deg, double gap
   }
   for (std::size_t b = 0; b < pbonds.size(); ++b) {
     const std::uint32_t i = index[pbonds.i[b]], j = index[pbonds.j[b]];
-    if (i != UINT32_MAX && j != UINT32_MAX) bonds.add(i, j, pbonds.radius[b]);
+    if (i != UINT32_MAX && j != UINT32_MAX) {
+      // the offset again from the beam's positions, which the turn moved by round-off
+      bonds.add(
+          i, j, pbonds.radius[b],
+          pbonds.contact_offset[b] != 0.0 ? installation_overlap(ps, i, j, gap_tolerance) : 0.0);
+    }
   }
   info.first = 0;
   info.count = static_cast<std::uint32_t>(ps.size());

@@ -251,15 +251,21 @@ const std::vector<StrengthFit>& builtin_strength_fits() {
 const StrengthFit& builtin_strength_fit() { return builtin_strength_fits().front(); }
 
 const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
-                                    std::string_view distribution, double shape) {
+                                    std::string_view distribution, double shape,
+                                    double diameter_ratio) {
+  const StrengthFit* first = nullptr;
   for (const StrengthFit& f : builtin_strength_fits()) {
     if (f.packing == packing && f.size_dispersion == size_dispersion &&
         f.strength_distribution == distribution &&
         std::fabs(f.strength_shape - shape) <= 1e-9 * std::fabs(shape)) {
-      return &f;
+      if (diameter_ratio >= f.min_ratio * (1.0 - 1e-9) &&
+          diameter_ratio <= f.max_ratio * (1.0 + 1e-9)) {
+        return &f;
+      }
+      if (first == nullptr) first = &f;
     }
   }
-  return nullptr;
+  return first;
 }
 
 nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {
@@ -269,8 +275,8 @@ nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {
   const std::string distribution = q.weibull_modulus > 0.0 ? "weibull" : "constant";
   StrengthFit fit;
   if (q.fit_file.empty()) {
-    const StrengthFit* builtin =
-        find_builtin_fit(q.packing, q.size_dispersion, distribution, q.weibull_modulus);
+    const StrengthFit* builtin = find_builtin_fit(q.packing, q.size_dispersion, distribution,
+                                                  q.weibull_modulus, q.diameter_ratio);
     if (builtin == nullptr) {
       throw InputError("", 0, q.packing_key,
                        fmt::format("no fit is built in for {} packing, size dispersion {:g}, "

@@ -58,15 +58,18 @@ std::string scatter_description(std::string_view distribution, double shape);
 double pooled_spread(const std::vector<double>& x, const std::vector<double>& y);
 
 // The tool's own fits, built into the program: the sweeps of data/calibration/ (fit.json, the
-// default sweep: square packing; fit-hexagonal.json; fit-random.json and fit-random-weibull5.json,
-// see docs/models.md for how each was made), in that order.
+// default sweep: square packing; fit-hexagonal.json; fit-random.json, fit-random-weibull5.json and
+// fit-random-weibull5-2layers.json, see docs/models.md for how each was made), in that order.
 const std::vector<StrengthFit>& builtin_strength_fits();
 // The default sweep's (square packing, identical bonds).
 const StrengthFit& builtin_strength_fit();
 // The built-in fit made for this packing, size dispersion and bond-strength scatter ("constant"
-// with shape 0, "weibull" with its modulus, "normal" with its CV), or nullptr.
+// with shape 0, "weibull" with its modulus, "normal" with its CV) whose bending tests' range of
+// D/h holds diameter_ratio; where none does, the first made for these settings (whose range the
+// caller then reports); nullptr where none is made for them.
 const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
-                                    std::string_view distribution, double shape);
+                                    std::string_view distribution, double shape,
+                                    double diameter_ratio);
 
 // The bond strength for an ice flexural strength (`icedem calibrate bond-strength`, the Python
 // module's bond_strength): Eq. 6 with a fit.json or with the built-in fit for the packing, size

@@ -23,6 +23,11 @@ struct BondStore {
   std::vector<double> radius;       // bond disc radius Rb = lambda min(Ri, Rj) [m]
   std::vector<BondState> state;
   std::vector<std::uint32_t> pair;  // the bonded pair's index in the neighbour list (or none)
+  // the overlap of the pair's spheres when the bond was made (0 for spheres that touched or had a
+  // gap) [m]: the pair's contact spring, in parallel with the bond and after it breaks, acts on
+  // the overlap beyond it, so that spheres bonded while overlapping start free of stress (PFC's
+  // incremental contact model starts from zero force the same way)
+  std::vector<double> contact_offset;
   // strength factor: the bond breaks at factor x the law's tensile and shear strengths (1 unless
   // the strengths scatter, models/strength_scatter.hpp); read by the failure check every step
   std::vector<double> strength;
@@ -42,12 +47,13 @@ struct BondStore {
 
   [[nodiscard]] std::size_t size() const { return i.size(); }
 
-  void add(std::uint32_t a, std::uint32_t b, double disc_radius) {
+  void add(std::uint32_t a, std::uint32_t b, double disc_radius, double overlap_offset = 0.0) {
     i.push_back(a < b ? a : b);
     j.push_back(a < b ? b : a);
     radius.push_back(disc_radius);
     state.push_back(BondState::intact);
     pair.push_back(0xffffffffu);
+    contact_offset.push_back(overlap_offset);
     strength.push_back(1.0);
     fn.push_back(0.0);
     fs.emplace_back();
@@ -64,16 +70,16 @@ struct BondStore {
     return n;
   }
 
-  // Bytes the arrays hold (173 per bond, with its two adjacency entries, when they hold no spare
+  // Bytes the arrays hold (181 per bond, with its two adjacency entries, when they hold no spare
   // capacity; plus 4 per particle for adj_start).
   [[nodiscard]] std::size_t memory_bytes() const {
-    return held_bytes(i, j, radius, state, pair, strength, fn, fs, mn, ms, force_i, moment_i,
-                      moment_j, adj_start, adj);
+    return held_bytes(i, j, radius, state, pair, contact_offset, strength, fn, fs, mn, ms, force_i,
+                      moment_i, moment_j, adj_start, adj);
   }
   // Gives back the spare capacity that adding one bond at a time left (Simulation::prepare).
   void release_spare_capacity() {
-    release_spare(i, j, radius, state, pair, strength, fn, fs, mn, ms, force_i, moment_i, moment_j,
-                  adj_start, adj);
+    release_spare(i, j, radius, state, pair, contact_offset, strength, fn, fs, mn, ms, force_i,
+                  moment_i, moment_j, adj_start, adj);
   }
 
   // Rebuilds the particle->bond adjacency for n_particles particles (call after adding bonds).

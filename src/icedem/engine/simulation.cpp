@@ -85,6 +85,8 @@ void Simulation::prepare() {
     params_.skin = n > 0 ? 0.1 * sum / static_cast<double>(n) : 1e-3;
   }
   neighbors.set_skin(params_.skin);
+  contact_offsets_ = std::any_of(bonds.contact_offset.begin(), bonds.contact_offset.end(),
+                                 [](double o) { return o != 0.0; });
   rebuild_neighbors();
   for (auto& s : structures) s.slots.assign(n * static_cast<std::size_t>(s.max_hits()), WallSlot{});
   block_sums_.assign(2 * ((n + reduction_block - 1) / reduction_block + 1), Vec3{});
@@ -129,6 +131,16 @@ void Simulation::rebuild_neighbors() {
     const std::uint32_t k = nl.find(bs.i[b], bs.j[b]);
     bs.pair[b] = k;
     if (k != NeighborList::no_pair && bs.state[b] == BondState::intact) nl.bonded[k] = 1;
+  }
+  assign_pair_offsets();
+}
+
+void Simulation::assign_pair_offsets() {
+  if (!contact_offsets_) return;
+  const BondStore& bs = bonds;
+  pair_offset_.assign(neighbors.size(), 0.0);
+  for (std::size_t b = 0; b < bs.size(); ++b) {
+    if (bs.pair[b] != NeighborList::no_pair) pair_offset_[bs.pair[b]] = bs.contact_offset[b];
   }
 }
 
@@ -580,9 +592,12 @@ void Simulation::compute_bond_loads(double dt) {
     const Index pidx3 = Index::load_aligned(pair3);
     if (n_pair > 0) {
       BVec xi_c = gather(nl.xi, pidx3);
-      const auto touching = k.overlap > 0.0;
+      // the overlap beyond the one the bond was made at (an offset of 0 leaves it exact)
+      const Batch overlap =
+          contact_offsets_ ? k.overlap - block_of(bs.contact_offset, b0, full, bidx) : k.overlap;
+      const auto touching = overlap > 0.0;
       if (xsimd::any(touching)) {
-        const BVec fc = contact.force(k.n, k.overlap, k.vrel, k.spin, root_m, dt, xi_c);
+        const BVec fc = contact.force(k.n, overlap, k.vrel, k.spin, root_m, dt, xi_c);
         fj += select(touching, fc, BVec{});
         xi_new = select(touching, xi_c, BVec{});
       }
@@ -661,12 +676,15 @@ void Simulation::compute_contact_loads(double dt) {
   const std::size_t np = nl.size();
   std::uint8_t* const as_i = in_contact_as_i_.data();
   std::uint8_t* const as_j = in_contact_as_j_.data();
+  const double* const offsets = contact_offsets_ ? pair_offset_.data() : nullptr;
 #pragma omp parallel for schedule(static) num_threads(team_) if (np >= parallel_min_items())
   for (std::size_t k = 0; k < np; ++k) {
     if (nl.bonded[k]) continue;  // evaluated with its bond
     const std::uint32_t i = nl.pair_i[k], j = nl.pair_j[k];
     const Vec3 d = ps.x[j] - ps.x[i];
-    const double reach = ps.r[i] + ps.r[j];
+    // a broken bond's pair touches when the overlap passes the one its bond was made at
+    const double offset = offsets != nullptr ? offsets[k] : 0.0;
+    const double reach = ps.r[i] + ps.r[j] - offset;
     const double dist2 = norm2(d);
     if (dist2 >= reach * reach) {
       // contact lost: its tangential history goes with it (also history kept for a pair that
@@ -677,7 +695,7 @@ void Simulation::compute_contact_loads(double dt) {
     }
     const PairKinematics<double> pk = pair_kinematics(ps, i, j, d, std::sqrt(dist2));
     const double root_m = law.zeta > 0.0 ? sqrt_reduced(ps.inv_m[i], ps.inv_m[j]) : 0.0;
-    const Vec3 fj = law.force(pk.n, pk.overlap, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
+    const Vec3 fj = law.force(pk.n, pk.overlap - offset, pk.vrel, pk.spin, root_m, dt, nl.xi[k]);
     nl.touching[k] = 1;
     // a particle's pairs can straddle two threads' shares: relaxed atomic stores (plain stores
     // on x86) of the same value
@@ -834,7 +852,9 @@ Energies Simulation::energies() const {
   const LinearContactLaw& c = params_.contact;
   for (std::size_t k = 0; k < neighbors.size(); ++k) {
     const std::uint32_t i = neighbors.pair_i[k], j = neighbors.pair_j[k];
-    const double overlap = ps.r[i] + ps.r[j] - norm(ps.x[j] - ps.x[i]);
+    // the springs act on the overlap beyond a bond's contact offset
+    const double offset = contact_offsets_ && k < pair_offset_.size() ? pair_offset_[k] : 0.0;
+    const double overlap = ps.r[i] + ps.r[j] - offset - norm(ps.x[j] - ps.x[i]);
     if (overlap <= 0.0) continue;
     e.contact += 0.5 * c.kn * overlap * overlap + 0.5 * c.ks * norm2(neighbors.xi[k]);
   }
@@ -869,7 +889,7 @@ MemoryUse Simulation::memory_use() const {
   m.neighbors = neighbors.memory_bytes();
   for (const Structure& s : structures) m.structures += held_bytes(s.slots);
   m.other = held_bytes(breaks, applied_force, applied_torque, block_sums_, in_contact_as_i_,
-                       in_contact_as_j_) +
+                       in_contact_as_j_, pair_offset_) +
             held_bytes(thread_breaks_);
   for (const auto& tb : thread_breaks_) m.other += held_bytes(tb);
   return m;

@@ -143,6 +143,9 @@ class Simulation {
   void apply_water_loads();
   void kick();
   [[noreturn]] void report_non_finite() const;
+  // Fills pair_offset_ from the bonds' contact offsets and their pairs (after a neighbour build
+  // or a checkpoint's restore).
+  void assign_pair_offsets();
 
   SimulationParams params_;
   double time_ = 0.0;
@@ -158,6 +161,11 @@ class Simulation {
   // by the contact loop, read and cleared by the gather, which then skips the neighbour pairs of
   // particles without contacts (most of an intact sheet)
   std::vector<std::uint8_t> in_contact_as_i_, in_contact_as_j_;
+  // whether any bond has a contact offset (BondStore::contact_offset); only then does
+  // pair_offset_ hold, for each neighbour pair, its bond's offset (0 for unbonded pairs): a
+  // broken bond's pair keeps its offset as a plain contact
+  bool contact_offsets_ = false;
+  std::vector<double> pair_offset_;
 };
 
 // Number of particles summed together before block sums are added in order: sums over particles

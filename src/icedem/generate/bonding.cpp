@@ -9,6 +9,13 @@
 
 namespace icedem {
 
+double installation_overlap(const ParticleStore& ps, std::uint32_t i, std::uint32_t j,
+                            double gap_tolerance) {
+  const double reach = ps.r[i] + ps.r[j], overlap = reach - norm(ps.x[j] - ps.x[i]);
+  // below 1e-9 of the radii's sum (also with a tolerance of 0) it is round-off of touching spheres
+  return overlap > std::max(gap_tolerance, 1e-9 * reach) ? overlap : 0.0;
+}
+
 std::size_t bond_touching_pairs(const ParticleStore& ps, BondStore& bonds, double gap_tolerance,
                                 double radius_multiplier) {
   NeighborList nl;
@@ -17,7 +24,8 @@ std::size_t bond_touching_pairs(const ParticleStore& ps, BondStore& bonds, doubl
   const std::size_t before = bonds.size();
   for (std::size_t k = 0; k < nl.size(); ++k) {
     const std::uint32_t i = nl.pair_i[k], j = nl.pair_j[k];
-    bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]));
+    bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]),
+              installation_overlap(ps, i, j, gap_tolerance));
   }
   return bonds.size() - before;
 }
@@ -41,7 +49,8 @@ std::size_t bond_sheet(const ParticleStore& ps, const SheetInfo& sheet, BondStor
     // Each particle is bonded to the one straight above it (the layers repeat one pattern),
     // touching or not: with a size dispersion a column's spheres of radius r leave a gap D - 2 r,
     // and bonding by gap alone would tie the layers together only through the spheres larger than
-    // D/2.
+    // D/2. Those larger ones overlap by 2 r - D: the bond's contact offset keeps their contact
+    // spring from pushing the layers apart.
     for (std::uint32_t k = 0; k + sheet.per_layer < sheet.count; ++k) {
       pairs.emplace_back(sheet.first + k, sheet.first + k + sheet.per_layer);
     }
@@ -57,7 +66,10 @@ std::size_t bond_sheet(const ParticleStore& ps, const SheetInfo& sheet, BondStor
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   const std::size_t before = bonds.size();
-  for (const auto& [i, j] : pairs) bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]));
+  for (const auto& [i, j] : pairs) {
+    bonds.add(i, j, radius_multiplier * std::min(ps.r[i], ps.r[j]),
+              installation_overlap(ps, i, j, gap_tolerance));
+  }
   return bonds.size() - before;
 }
 

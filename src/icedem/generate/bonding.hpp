@@ -9,8 +9,15 @@
 
 namespace icedem {
 
+// The contact offset of a bond made now between particles i and j (BondStore::contact_offset):
+// their overlap where it exceeds gap_tolerance [m] and 1e-9 (Ri + Rj), else 0 (touching spheres
+// overlap by round-off).
+double installation_overlap(const ParticleStore& ps, std::uint32_t i, std::uint32_t j,
+                            double gap_tolerance);
+
 // Bonds each pair whose surface gap is below gap_tolerance [m] (touching pairs have gap 0),
-// with disc radius Rb = radius_multiplier * min(Ri, Rj). Returns the number of bonds added.
+// with disc radius Rb = radius_multiplier * min(Ri, Rj) and the pair's installation overlap as its
+// contact offset. Returns the number of bonds added.
 std::size_t bond_touching_pairs(const ParticleStore& ps, BondStore& bonds, double gap_tolerance,
                                 double radius_multiplier = 1.0);
 

@@ -45,6 +45,7 @@ struct CheckpointAccess {
   static auto& thread_breaks(S& s) {
     return s.thread_breaks_;
   }
+  static void restored(Simulation& s) { s.assign_pair_offsets(); }
   template <class N>
   static auto& skin(N& nl) {
     return nl.skin_;
@@ -400,6 +401,7 @@ void visit_body(Io& io, Sim& sim, const Counts& c) {
   io.same(bs.i, nb, "bonds (particle pairs)");
   io.same(bs.j, nb, "bonds (particle pairs)");
   io.same(bs.radius, nb, "bond radii");
+  io.same(bs.contact_offset, nb, "bond contact offsets");
   io.same(bs.strength, nb, "bond strengths");
   io.same(bs.adj_start, n + 1, "bond adjacency");
   io.same(bs.adj, 2 * nb, "bond adjacency");
@@ -628,6 +630,7 @@ std::string load_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   Loader load(path, view.substr(0, body_end), body);
   visit_body(load, sim, c);
   std::string user = load.string("the caller's data");
+  CheckpointAccess::restored(sim);
   // per-thread scratch: empty between steps, sized by the Simulation for its own thread count
   for (auto& tb : CheckpointAccess::thread_breaks(sim)) tb.clear();
   return user;

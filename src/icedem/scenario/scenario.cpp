@@ -76,23 +76,6 @@ void check_particle_diameter(Reader& r, Target& t) {
   }
 }
 
-// Layers repeat one random pattern at a pitch of D, so a sphere of radius r > D/2 overlaps the one
-// straight above it by 2 r - D (up to s D), and the contact spring beside their bond pushes the
-// layers apart with Kn (2 r - D) from the first step (measured: two-layer beams fail at the start).
-void check_size_dispersion(Reader& r, Target& t) {
-  const IceScenario& ice = t.s->ice;
-  const int layers = sheet_layers(ice.thickness, ice.particle_diameter);
-  if (ice.packing == Packing::random && ice.size_dispersion > 0.0 && layers > 1) {
-    throw r.error("ice.size_dispersion",
-                  fmt::format("a random sheet of {} layers (h / D = {:.3g}) needs equal "
-                              "spheres: with a size dispersion the spheres larger than D/2 "
-                              "overlap the ones above them by up to s D, and their contact "
-                              "springs push the layers apart. Use one layer (D = h) or "
-                              "ice.size_dispersion = 0",
-                              layers, ice.thickness / ice.particle_diameter));
-  }
-}
-
 void check_calibration(Reader& r, Target& t) {
   IceScenario& ice = t.s->ice;
   if (!ice.calibration.empty() && !ice.flexural_strength) {
@@ -132,7 +115,8 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   const double shape = s.bond.strength_shape();
   StrengthFit fit;
   if (s.ice.calibration.empty()) {
-    const StrengthFit* builtin = find_builtin_fit(packing, s.ice.size_dispersion, dist, shape);
+    const StrengthFit* builtin = find_builtin_fit(packing, s.ice.size_dispersion, dist, shape,
+                                                  s.ice.particle_diameter / s.ice.thickness);
     if (builtin == nullptr) {
       std::string have;
       for (const StrengthFit& f : builtin_strength_fits()) {
@@ -161,10 +145,19 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   d.diameter_ratio = s.ice.particle_diameter / s.ice.thickness;
   if (d.diameter_ratio < fit.min_ratio * (1.0 - 1e-9) ||
       d.diameter_ratio > fit.max_ratio * (1.0 + 1e-9)) {
+    // the built-in fits made for these settings, each with its range
+    std::string others;
+    for (const StrengthFit& f : builtin_strength_fits()) {
+      if (s.ice.calibration.empty() && f.source != fit.source &&
+          &f == find_builtin_fit(packing, s.ice.size_dispersion, dist, shape, f.min_ratio)) {
+        others += fmt::format("; built in as well: {:.4g} to {:.4g} ({})", f.min_ratio, f.max_ratio,
+                              f.source);
+      }
+    }
     throw r.error("ice.flexural_strength",
                   fmt::format("D / h = {:.4g} is outside the range of the calibration fit's "
-                              "bending tests, {:.4g} to {:.4g} ({})",
-                              d.diameter_ratio, fit.min_ratio, fit.max_ratio, fit.source));
+                              "bending tests, {:.4g} to {:.4g} ({}){}",
+                              d.diameter_ratio, fit.min_ratio, fit.max_ratio, fit.source, others));
   }
   // a fit is made for one lattice: its packing must be the sheet's
   if (!fit.packing.empty() && fit.packing != packing) {
@@ -350,7 +343,6 @@ void check_plate_added_mass(Reader& r, Target& t) {
 using Check = void (*)(Reader&, Target&);
 const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
-    {"ice.size_dispersion", check_size_dispersion},
     {"ice.calibration", check_calibration},
     {"bending.span", check_span},
     {"bending.orientation_deg", check_orientation},
