@@ -258,10 +258,7 @@ const StrengthFit* find_builtin_fit(std::string_view packing, double size_disper
     if (f.packing == packing && f.size_dispersion == size_dispersion &&
         f.strength_distribution == distribution &&
         std::fabs(f.strength_shape - shape) <= 1e-9 * std::fabs(shape)) {
-      if (diameter_ratio >= f.min_ratio * (1.0 - 1e-9) &&
-          diameter_ratio <= f.max_ratio * (1.0 + 1e-9)) {
-        return &f;
-      }
+      if (f.covers(diameter_ratio)) return &f;
       if (first == nullptr) first = &f;
     }
   }
@@ -292,8 +289,7 @@ nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {
       throw InputError("", 0, q.fit_key, e.what());
     }
   }
-  if (q.diameter_ratio < fit.min_ratio * (1.0 - 1e-9) ||
-      q.diameter_ratio > fit.max_ratio * (1.0 + 1e-9)) {
+  if (!fit.covers(q.diameter_ratio)) {
     throw InputError("", 0, q.ratio_key,
                      fmt::format("{} is outside the range of the fit's bending tests, {:.4g} to "
                                  "{:.4g}",

@@ -11,11 +11,15 @@
 namespace icedem {
 
 struct StrengthFit {
-  double a = 0.0;                                 // [Pa]
-  double b = 0.0;                                 // [-]
-  double c = 0.0;                                 // [Pa]
-  double reference_bond_strength = 0.0;           // sigma_b0 of the bending tests [Pa]
-  double min_ratio = 0.0, max_ratio = 0.0;        // D_bar range of the tests [-]
+  double a = 0.0;                           // [Pa]
+  double b = 0.0;                           // [-]
+  double c = 0.0;                           // [Pa]
+  double reference_bond_strength = 0.0;     // sigma_b0 of the bending tests [Pa]
+  double min_ratio = 0.0, max_ratio = 0.0;  // D_bar range of the tests [-]
+  // Whether D_bar lies in the tests' range (to a relative 1e-9).
+  [[nodiscard]] bool covers(double d_bar) const {
+    return d_bar >= min_ratio * (1.0 - 1e-9) && d_bar <= max_ratio * (1.0 + 1e-9);
+  }
   double rms_residual = 0.0, max_residual = 0.0;  // [Pa]
   int points = 0;
   // pooled standard deviation of the tests that share a D/h (over sizes and seeds) [Pa]: the

@@ -143,8 +143,7 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
   BondDerivation d;
   d.flexural_strength = *s.ice.flexural_strength;
   d.diameter_ratio = s.ice.particle_diameter / s.ice.thickness;
-  if (d.diameter_ratio < fit.min_ratio * (1.0 - 1e-9) ||
-      d.diameter_ratio > fit.max_ratio * (1.0 + 1e-9)) {
+  if (!fit.covers(d.diameter_ratio)) {
     // the built-in fits made for these settings, each with its range
     std::string others;
     for (const StrengthFit& f : builtin_strength_fits()) {
