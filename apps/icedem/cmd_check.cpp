@@ -120,6 +120,7 @@ int check_scenario(const ScenarioOptions& o) {
       build_s, s.run.time_step > 0.0 ? fmt::format("time step {:.4g} s (set)", dt) : est.describe(),
       steps, steps * static_cast<double>(m.sim->particles.size()));
   std::cout << strength_note(s, m.sim->bonds);
+  std::cout << structure_shift_note(s, "# ");
   std::cout << plate_lines(m, s);
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "icedem/io/input_error.hpp"
 #include "icedem/scenario/model.hpp"
@@ -172,6 +173,8 @@ TEST(Scenario, RejectsNonPositiveSizes) {
                {"ice.particle_diameter", line_of(text, "diameter = 0.0"), "must be positive"});
   text = with("run", "duration = \"-1 s\"");
   expect_error(text, {"run.duration", line_of(text, "-1 s"), "must be positive"});
+  text = with("structure", "lateral_scatter = \"-2 mm\"");
+  expect_error(text, {"structure.lateral_scatter", line_of(text, "-2 mm"), "must not be negative"});
 }
 
 TEST(Scenario, RejectsNonFiniteNumbers) {
@@ -335,6 +338,45 @@ TEST(ScenarioModel, BuildsTheFloatingSheetAndTheCone) {
     EXPECT_NEAR(sim.particles.x[p].z - 0.016, -draft, 1e-9);
   }
   EXPECT_DOUBLE_EQ(m.drive[0].x, 1.0);
+}
+
+TEST(ScenarioModel, LateralScatterShiftsTheStructureAcrossItsDriveByTheSeedsDraw) {
+  const Scenario none = parse_scenario(base, "c");
+  EXPECT_EQ(structure_shift(none, 0), Vec3{});
+  EXPECT_EQ(structure_shift_note(none, "# "), "");
+  const Vec3 start = build_model(none, 1).sim->structures[0].position;
+  const Model plain = build_model(none, 1);
+  std::vector<double> drawn;
+  for (int seed = 1; seed <= 40; ++seed) {
+    const Scenario s = parse_scenario(base, "c",
+                                      {parse_override("structure.lateral_scatter=0.01"),
+                                       parse_override("run.seed=" + std::to_string(seed))});
+    const Vec3 shift = structure_shift(s, 0);
+    // the cone moves along +x: the shift is along y, within +- 0.01 m
+    EXPECT_EQ(shift.x, 0.0);
+    EXPECT_EQ(shift.z, 0.0);
+    EXPECT_LE(std::abs(shift.y), 0.01);
+    EXPECT_EQ(structure_shift(s, 0), shift);  // the same seed, the same draw
+    const Model m = build_model(s, 1);
+    EXPECT_EQ(m.sim->structures[0].position, start + shift);
+    // the sheet is drawn from its own stream: the same particles as without the shift
+    ASSERT_EQ(m.sim->particles.size(), plain.sim->particles.size());
+    for (std::size_t p = 0; p < m.sim->particles.size(); ++p) {
+      ASSERT_EQ(m.sim->particles.x[p], plain.sim->particles.x[p]);
+    }
+    EXPECT_NE(structure_shift_note(s, "# ").find("structure.lateral_scatter = 0.01 m, seed " +
+                                                 std::to_string(seed)),
+              std::string::npos);
+    drawn.push_back(shift.y);
+  }
+  // 40 draws of u uniform in [-1, 1]: both signs, spread over most of the range
+  const auto [lo, hi] = std::minmax_element(drawn.begin(), drawn.end());
+  EXPECT_LT(*lo, -0.006);
+  EXPECT_GT(*hi, 0.006);
+  // the resolved scenario keeps the key, so that a run read back draws the same shift
+  const Scenario s = parse_scenario(base, "c", {parse_override("structure.lateral_scatter=0.01")});
+  const Scenario back = parse_scenario(resolved_toml(s, "0"), "resolved.toml");
+  EXPECT_EQ(structure_shift(back, 0), structure_shift(s, 0));
 }
 
 TEST(ScenarioModel, PushedEdgeMovesTheIce) {

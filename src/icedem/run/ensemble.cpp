@@ -262,13 +262,16 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
   }
   {  // realisations differ only where run.seed draws something
     const Scenario& f = e.runs.front().scenario;
+    const bool shifted =
+        std::any_of(f.structures.begin(), f.structures.end(),
+                    [](const StructureScenario& st) { return st.lateral_scatter > 0.0; });
     if (e.runs.size() > 1 && f.ice.packing != Packing::random &&
         f.bond.strength_distribution == StrengthDistribution::constant &&
-        f.ice.size_dispersion == 0.0 && f.ice.position_jitter == 0.0) {
+        f.ice.size_dispersion == 0.0 && f.ice.position_jitter == 0.0 && !shifted) {
       throw InputError(e.scenario_file, 0, "run.seed",
                        "nothing in this scenario depends on run.seed, so every run would be the "
                        "same: give ice.packing = \"random\", bond.strength_distribution, "
-                       "ice.size_dispersion or ice.position_jitter");
+                       "ice.size_dispersion, ice.position_jitter or structure.lateral_scatter");
     }
   }
   // the geometry of the first run is built once before anything runs or the folder is touched

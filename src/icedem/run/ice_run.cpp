@@ -381,9 +381,11 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   nlohmann::json structures = nlohmann::json::array();
   for (std::size_t k = 0; k < sim().structures.size(); ++k) {
     const Vec3& d = model_.drive[k];
+    const Vec3 shift = k < scenario_.structures.size() ? structure_shift(scenario_, k) : Vec3{};
     structures.push_back({{"name", sim().structures[k].name},
                           {"max_ice_load_N", state_.max_load[k]},
-                          {"drive_direction", {d.x, d.y, d.z}}});
+                          {"drive_direction", {d.x, d.y, d.z}},
+                          {"start_shift_m", {shift.x, shift.y, shift.z}}});
   }
   j["structures"] = structures;
   // the largest ice load of any step; the analysis adds max_force_N, that of the sampled record
@@ -413,6 +415,7 @@ std::string IceRun::start_text() const {
       fmt::format("{}: {} particles, {} bonds, {} structure(s)\n", s.file, sim().particles.size(),
                   sim().bonds.size(), sim().structures.size());
   out += thickness_note(model_, s);
+  out += structure_shift_note(s, "");
   if (s.run.time_step > 0.0) {
     out += fmt::format("time step {:.4g} s (set; the automatic choice would be {:.4g} s)\n",
                        sim().dt(), model_.time_step.dt);

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "icedem/calibration/bending.hpp"
@@ -34,6 +35,15 @@ struct Model {
 // cannot be built (e.g. a mesh that fails to load) and a set time step above the stability limit
 // (unless allowed) throw InputError naming the key.
 Model build_model(const Scenario& s, int threads = -1);
+
+// The shift of structure k's start position across its drive that structure.lateral_scatter
+// draws from run.seed (zero where lateral_scatter is 0): horizontal and normal to the
+// structure's direction (along y where the direction is vertical), each structure its own draw.
+Vec3 structure_shift(const Scenario& s, std::size_t k);
+
+// One line per shifted structure, each starting with `prefix`: "cone starts shifted across the
+// drive by (0, 0.0031, 0) m (structure.lateral_scatter = 0.016 m, seed 3)"; "" if none is.
+std::string structure_shift_note(const Scenario& s, std::string_view prefix);
 
 // "note: the sheet is N layer(s) of D m particles, ..." when the modelled thickness (whole layers)
 // differs from ice.thickness by more than 1 %; "" otherwise.

@@ -111,7 +111,10 @@ struct StructureScenario {
   std::string name;
   std::string key_prefix;  // "structure" or "structure.NAME": how its keys are addressed
   StructureKind kind{};
-  Vec3 position;      // start position of the local origin [m]
+  Vec3 position;  // start position of the local origin [m]
+  // the start position moves across the drive by lateral_scatter u, u uniform in [-1, 1] drawn
+  // from run.seed (structure_shift in scenario/model.hpp) [m]; 0: none
+  double lateral_scatter{};
   double velocity{};  // prescribed speed along `direction` [m/s]
   Vec3 direction;     // unit vector of the motion
   // cone

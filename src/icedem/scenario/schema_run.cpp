@@ -172,6 +172,18 @@ std::vector<Key> structure_and_run_keys() {
        .to = of_structure(&StructureScenario::position),
        .read_by = sheet_runs,
        .structure_kinds = all_structures},
+      {.name = "structure.lateral_scatter",
+       .dim = Dim::length,
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "the start position moves across the drive (horizontally, normal to `direction`) "
+              "by a u, u uniform in [-1, 1], one draw per structure from `run.seed`: where the "
+              "structure meets a lattice sheet's rows is then a realisation, so that a sheet "
+              "with nothing random has an ensemble (D/2 samples one lattice pitch); 0: none",
+       .to = of_structure(&StructureScenario::lateral_scatter),
+       .read_by = sheet_runs,
+       .structure_kinds = all_structures,
+       .write = Key::unless_default},
       // [boundary]
       {.name = "boundary.x_min",
        .def = constant(std::string("free")),
