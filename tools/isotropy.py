@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Isotropy of a sheet in bending: three-point bending tests of beams cut from a one-layer sheet
-along x (0 degrees), at 45 degrees and along y (90 degrees), several seeds each, loaded through
+"""Isotropy of a sheet in bending: three-point bending tests of beams cut from a sheet of one
+layer (or --layers N of D = h / N) along x (0 degrees), at 45 degrees and along y (90 degrees),
+several seeds each, loaded through
 their particles (bending.kinematic). Prints, per packing and orientation, the mean and the 95 %
 Student-t interval of the bending rigidity per unit width EI/b = slope S^3 / (48 b) and of the
 flexural strength, and the ratios of the orientations' means; writes isotropy.json.
 
 usage: tools/isotropy.py ICEDEM OUT_DIR [--seeds N] [--jobs J] [--packings random,square]
+                         [--layers N]
 (packings: random (size dispersion 0.2), random_s0 (equal spheres), square, hexagonal)
 Exit 1 when a random packing's orientations differ by more than 10 % in either mean (the
 criterion of docs/models.md), 0 otherwise."""
@@ -18,17 +20,21 @@ import pathlib
 import subprocess
 import sys
 
-# the beam: one layer D = h = 32.03 mm (the HSVA sheet), span 20 D, width 12 D
-D = 0.03203
-SCENARIO = f"""kind = "three_point_bending"
+# the beam: h = 32.03 mm (the HSVA sheet), span 20 h, width 12 h, N layers of D = h / N
+H = 0.03203
+
+
+def scenario(layers):
+    d = H / layers
+    return f"""kind = "three_point_bending"
 [ice]
-width = {12 * D}
-thickness = {D}
-particle_diameter = {D}
+width = {12 * H}
+thickness = {H}
+particle_diameter = {d}
 [bending]
-span = {20 * D}
-support_diameter = {D}
-platen_diameter = {D}
+span = {20 * H}
+support_diameter = {d}
+platen_diameter = {d}
 cut = true
 kinematic = true
 [bond]
@@ -36,6 +42,7 @@ strength = "0.6 MPa"
 [wall_contact]
 friction = 0.0
 """
+
 PACKINGS = {"random": ["--set", "ice.packing=random", "--set", "ice.size_dispersion=0.2"],
             "random_s0": ["--set", "ice.packing=random", "--set", "ice.size_dispersion=0"],
             "square": ["--set", "ice.packing=square"],
@@ -72,20 +79,23 @@ def main():
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--packings", default="random,square")
+    ap.add_argument("--layers", type=int, default=1, help="layers of D = h / N (default 1)")
     a = ap.parse_args()
+    if a.layers < 1:
+        sys.exit("--layers: give 1 or more")
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "beam.toml").write_text(SCENARIO)
+    (out / "beam.toml").write_text(scenario(a.layers))
     packings = a.packings.split(",")
     jobs = [(p, ang, s) for p in packings for ang in ANGLES for s in range(1, a.seeds + 1)]
     results = {}
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for p, ang, s, r in pool.map(lambda j: run_one(a.icedem, out, *j), jobs):
             results.setdefault(p, {}).setdefault(ang, []).append(r)
-    span, width = 20 * D, 12 * D
-    summary, failed = {}, False
-    print(f"beams cut from one-layer sheets, D = h = {D} m, span 20 D, width 12 D, "
-          f"{a.seeds} seeds; mean +- 95 % interval")
+    span, width = 20 * H, 12 * H
+    summary, failed = {"layers": a.layers, "particle_diameter_m": H / a.layers}, False
+    print(f"beams cut from sheets of {a.layers} layer(s) of D = {H / a.layers:.6g} m, h = {H} m, "
+          f"span 20 h, width 12 h, {a.seeds} seeds; mean +- 95 % interval")
     for p in packings:
         summary[p] = {}
         for ang in ANGLES:
