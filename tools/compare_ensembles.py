@@ -6,7 +6,11 @@ Satterthwaite degrees of freedom). The two agree on a statistic when that interv
 and differ when it does not; with fewer than two runs on either side nothing can be said.
 
 usage: tools/compare_ensembles.py ENSEMBLE_A ENSEMBLE_B [--only KEY,KEY] [--out FILE.json]
-ENSEMBLE_* is an ensemble folder or its ensemble.json. Prints a Markdown table; with --only,
+       tools/compare_ensembles.py --chain E1 E2 E3 ... [--labels L1,L2,...] [--only KEY,KEY]
+                                  [--out FILE.json]
+ENSEMBLE_* is an ensemble folder or its ensemble.json. With --chain (an ablation: each ensemble
+one change from the one before), prints per statistic each ensemble's mean with its 95 %
+Student-t interval and each step's difference from the one before with its Welch interval. Prints a Markdown table; with --only,
 exits 1 when any of those statistics differ (or cannot be compared), 0 otherwise (a check that
 a change, e.g. the time step halved, leaves them alone within what the ensembles can tell: few or
 scattered runs give wide intervals, which agree easily, so read the half-widths too). An
@@ -116,15 +120,95 @@ def compare(a, b, keys=None):
     return rows
 
 
+def mean_interval(vals):
+    """Mean and the half-width of its 95 % Student-t interval (None for one value)."""
+    n = len(vals)
+    m = sum(vals) / n
+    if n < 2:
+        return m, None
+    sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1))
+    return m, t975(n - 1) * sd / math.sqrt(n)
+
+
+def chain(ensembles, keys=None):
+    """Per statistic, per ensemble: n, mean, its interval, and the step from the one before."""
+    first = ensembles[0]["statistics"]
+    keys = keys or [k for k in first if all(k in e["statistics"] for e in ensembles)]
+    table = {}
+    for key in keys:
+        rows = []
+        for i, e in enumerate(ensembles):
+            st = e["statistics"].get(key)
+            vals = values(st) if st else []
+            if not vals:
+                rows.append({"n": 0, "verdict": "missing"})
+                continue
+            m, hw = mean_interval(vals)
+            row = {"n": len(vals), "mean": m, "half_width": hw}
+            if i > 0 and rows[-1]["n"] > 0:
+                prev = values(ensembles[i - 1]["statistics"][key])
+                w = welch(prev, vals)
+                if w["half_width"] is None:
+                    verdict = "too few runs"
+                else:
+                    verdict = "differ" if abs(w["difference"]) > w["half_width"] else "agree"
+                row["step"] = {**w, "verdict": verdict}
+            rows.append(row)
+        table[key] = rows
+    return table
+
+
+def fmt(x, hw):
+    return f"{x:.4g}" + ("" if hw is None else f" +- {hw:.2g}")
+
+
+def main_chain(args):
+    loaded = [load(e) for e in args.ensembles]
+    labels = args.labels.split(",") if args.labels else [str(p.parent) for p, _ in loaded]
+    if len(labels) != len(loaded):
+        sys.exit(f"--labels: {len(labels)} labels for {len(loaded)} ensembles")
+    keys = args.only.split(",") if args.only else None
+    table = chain([j for _, j in loaded], keys)
+    for key, rows in table.items():
+        print(f"\n{key}\n")
+        print("| ensemble | n | mean +- 95 % | step from the row above +- 95 % (Welch) | verdict |")
+        print("|---|---|---|---|---|")
+        for label, r in zip(labels, rows):
+            if r["n"] == 0:
+                print(f"| {label} | 0 | | | missing |")
+                continue
+            step, verdict = "", ""
+            if "step" in r:
+                w = r["step"]
+                hw = w["half_width"]
+                step = f"{w['difference']:+.4g}" + ("" if hw is None else f" +- {hw:.2g}")
+                verdict = w["verdict"]
+            print(f"| {label} | {r['n']} | {fmt(r['mean'], r['half_width'])} | {step} | "
+                  f"{verdict} |")
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(
+            {"ensembles": [str(p) for p, _ in loaded], "labels": labels, "statistics": table},
+            indent=2) + "\n")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("a")
-    ap.add_argument("b")
+    ap.add_argument("ensembles", nargs="+", metavar="ENSEMBLE")
+    ap.add_argument("--chain", action="store_true",
+                    help="any number of ensembles, each compared with the one before")
+    ap.add_argument("--labels", help="with --chain: comma-separated names of the ensembles")
     ap.add_argument("--only", help="comma-separated statistics that must agree (exit 1 if not)")
     ap.add_argument("--out")
     args = ap.parse_args()
-    pa, a = load(args.a)
-    pb, b = load(args.b)
+    if args.chain:
+        if len(args.ensembles) < 2:
+            ap.error("--chain needs two or more ensembles")
+        return main_chain(args)
+    if len(args.ensembles) != 2 or args.labels:
+        ap.error("give two ensembles (or --chain for more, with --labels)")
+    pa, a = load(args.ensembles[0])
+    pb, b = load(args.ensembles[1])
     keys = args.only.split(",") if args.only else None
     rows = compare(a, b, keys)
     print(f"A: {pa} ({a.get('completed_runs')} runs)  B: {pb} ({b.get('completed_runs')} runs)")

@@ -34,6 +34,31 @@ grep -q "^PASS" "$work/ac.md" || fail "no PASS line"
 grep -q "^FAIL: max_force_N" "$work/ab2.md" || fail "no FAIL line"
 "$python" "$tool" "$work/a" "$work/c" --only mean_peak_force_N,peak_count > "$work/ac2.md" &&
   fail "a statistic that is not there must fail the check"
+# --chain: each ensemble's mean with its Student-t interval, each step's Welch interval
+"$python" "$tool" --chain "$work/a" "$work/b" "$work/c" --labels A,B,C --out "$work/chain.json" \
+  > "$work/chain.md" || fail "chain"
+grep -q "^| B | 3 | 5 +- 2.5 | +3 +- 2.3 | differ |" "$work/chain.md" ||
+  fail "chain table: $(cat "$work/chain.md")"
+"$python" - "$work" <<'PY' || fail "chain numbers"
+import json, math, sys
+t = json.load(open(sys.argv[1] + "/chain.json"))
+assert t["labels"] == ["A", "B", "C"], t["labels"]
+a, b, c = t["statistics"]["max_force_N"]
+# n = 3, sd 1: t_0.975(2) = 4.302653 / sqrt(3); the first row has no step
+assert a["mean"] == 2.0 and abs(a["half_width"] - 4.302653 / math.sqrt(3)) < 1e-5 and "step" not in a
+assert abs(b["step"]["difference"] - 3.0) < 1e-12 and b["step"]["verdict"] == "differ", b
+assert abs(b["step"]["half_width"] - 2.776445 * math.sqrt(2.0 / 3.0)) < 1e-5, b
+assert abs(c["step"]["difference"] + 2.5) < 1e-12 and c["step"]["verdict"] == "differ", c
+p = t["statistics"]["mean_peak_force_N"]
+# B has no scatter: the step's Welch df is C's n - 1 = 2, its half-width C's own interval
+assert p[1]["step"]["verdict"] == "agree" and abs(p[2]["step"]["df"] - 2.0) < 1e-12, p
+assert abs(p[2]["step"]["half_width"] - 4.302653 / math.sqrt(3)) < 1e-5, p
+assert p[2]["step"]["verdict"] == "agree", p  # +2 within +- 2.48
+PY
+"$python" "$tool" --chain "$work/a" "$work/b" --labels A > /dev/null 2> "$work/lab.err" &&
+  fail "one label for two ensembles was accepted"
+grep -q "1 labels for 2 ensembles" "$work/lab.err" || fail "labels message: $(cat "$work/lab.err")"
+"$python" "$tool" "$work/a" "$work/b" "$work/c" > /dev/null 2>&1 && fail "three ensembles without --chain"
 mkdir -p "$work/d" && echo '{"status": "running"}' > "$work/d/ensemble.json"
 "$python" "$tool" "$work/a" "$work/d" > /dev/null 2> "$work/d.err" && fail "an unfinished ensemble was compared"
 grep -q "not finished" "$work/d.err" || fail "no message for the unfinished ensemble: $(cat "$work/d.err")"
