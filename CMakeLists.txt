@@ -74,6 +74,14 @@ endforeach()
 configure_file(src/icedem/calibration/builtin_fit.cpp.in
                ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp @ONLY)
 configure_file(src/icedem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/icedem/version.hpp @ONLY)
+# the version with the git revision, refreshed by every build (only rewritten when it changes)
+set(ICEDEM_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(icedem_revision
+  BYPRODUCTS ${ICEDEM_VERSION_CPP}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${ICEDEM_VERSION_CPP}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
+  COMMENT "icedem version and git revision"
+  VERBATIM)
 
 add_library(icedem_core STATIC
   src/icedem/core/bonds.cpp
@@ -118,9 +126,11 @@ add_library(icedem_core STATIC
   src/icedem/run/ice_run.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_fit.cpp
   ${CMAKE_BINARY_DIR}/generated/builtin_files.cpp
+  ${ICEDEM_VERSION_CPP}
   src/icedem/run/python.cpp
   src/icedem/run/report.cpp
 )
+add_dependencies(icedem_core icedem_revision)
 target_include_directories(icedem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 # xsimd's headers only: Debian's package config also names xtl (for complex batches), not needed
 target_include_directories(icedem_core PRIVATE

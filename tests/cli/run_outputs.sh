@@ -18,7 +18,11 @@ head -1 "$work/a/breaks.csv" | grep -q '^time_s,step,bond,particle_i,particle_j,
 grep -q '"status": "completed"' "$work/a/summary.json" || fail "summary status"
 grep -q '"seed": 1' "$work/a/summary.json" || fail "summary seed"
 grep -q '"simd_lanes": [248]' "$work/a/summary.json" || fail "summary simd_lanes"
-grep -q '^icedem_version = ' "$work/a/scenario.resolved.toml" || fail "version not recorded"
+version=$("$icedem" --version | sed 's/^icedem //')
+grep -qF "icedem_version = \"$version\"" "$work/a/scenario.resolved.toml" ||
+  fail "version $version not recorded in the resolved scenario"
+grep -qF "\"icedem_version\": \"$version\"" "$work/a/summary.json" ||
+  fail "version $version not recorded in summary.json"
 # the resolved scenario reads back to the same resolved scenario
 "$icedem" check "$work/a/scenario.resolved.toml" > "$work/check.txt" || fail "check of the resolved file"
 grep -v '^#' "$work/check.txt" | grep -v '^scenario = ' > "$work/check-values.txt"
