@@ -6,15 +6,29 @@
 set(version "${VERSION}")
 find_package(Git QUIET)
 if(GIT_FOUND)
-  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SRC}" rev-parse --short=7 HEAD
-                  OUTPUT_VARIABLE rev RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE
+  # only SRC's own checkout: a tarball unpacked inside another repository is not that revision
+  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SRC}" rev-parse --show-toplevel
+                  OUTPUT_VARIABLE top RESULT_VARIABLE rc_top OUTPUT_STRIP_TRAILING_WHITESPACE
                   ERROR_QUIET)
-  if(rc EQUAL 0 AND NOT rev STREQUAL "")
-    string(APPEND version "+g${rev}")
-    execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SRC}" diff --quiet HEAD --
-                    RESULT_VARIABLE dirty ERROR_QUIET)
-    if(NOT dirty EQUAL 0)
-      string(APPEND version ".dirty")
+  file(REAL_PATH "${SRC}" src_real)
+  if(rc_top EQUAL 0 AND NOT top STREQUAL "")
+    file(REAL_PATH "${top}" top_real)
+  else()
+    set(top_real "")
+  endif()
+  if(top_real STREQUAL src_real)
+    execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SRC}" rev-parse --short=7 HEAD
+                    OUTPUT_VARIABLE rev RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE
+                    ERROR_QUIET)
+    if(rc EQUAL 0 AND NOT rev STREQUAL "")
+      string(APPEND version "+g${rev}")
+      # tracked files that differ from the commit (a file only touched does not count)
+      execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SRC}" status --porcelain
+                              --untracked-files=no
+                      OUTPUT_VARIABLE changes RESULT_VARIABLE rc_status ERROR_QUIET)
+      if(NOT rc_status EQUAL 0 OR NOT changes STREQUAL "")
+        string(APPEND version ".dirty")
+      endif()
     endif()
   endif()
 endif()

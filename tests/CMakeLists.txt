@@ -59,7 +59,7 @@ function(add_output_test name regex command)
 endfunction()
 
 add_output_test(cli.version "icedem [0-9]+\\.[0-9]+\\.[0-9]+(\\+g[0-9a-f]+(\\.dirty)?)?$" icedem --version)
-add_output_test(cli.revision "PASS" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/revision.sh ${CMAKE_COMMAND}
+add_output_test(cli.revision "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/revision.sh ${CMAKE_COMMAND}
          ${PROJECT_SOURCE_DIR}/cmake/revision.cmake ${CMAKE_CURRENT_BINARY_DIR}/cli-revision)
 add_output_test(cli.help "bench.*run.*check.*analyze.*report.*calibrate" icedem --help)
 add_output_test(cli.bench_help "--nx" icedem bench --help)

@@ -10,7 +10,9 @@ usage: tools/compare_ensembles.py ENSEMBLE_A ENSEMBLE_B [--only KEY,KEY] [--out 
                                   [--out FILE.json]
 ENSEMBLE_* is an ensemble folder or its ensemble.json. With --chain (an ablation: each ensemble
 one change from the one before), prints per statistic each ensemble's mean with its 95 %
-Student-t interval and each step's difference from the one before with its Welch interval. Prints a Markdown table; with --only,
+Student-t interval and each step's difference from the one before with its Welch interval; with
+--only, exits 1 when any step differs on those statistics. Each verdict is a test at 95 %: over
+many steps and statistics, about one in twenty "differ" is expected by chance alone. Prints a Markdown table; with --only,
 exits 1 when any of those statistics differ (or cannot be compared), 0 otherwise (a check that
 a change, e.g. the time step halved, leaves them alone within what the ensembles can tell: few or
 scattered runs give wide intervals, which agree easily, so read the half-widths too). An
@@ -158,8 +160,13 @@ def chain(ensembles, keys=None):
     return table
 
 
+def two_digits(x):
+    """x to two significant digits, written without an exponent (120, not 1.2e+02)."""
+    return f"{float(f'{x:.2g}'):g}" if abs(x) < 1e15 else f"{x:.2g}"
+
+
 def fmt(x, hw):
-    return f"{x:.4g}" + ("" if hw is None else f" +- {hw:.2g}")
+    return f"{x:.4g}" + ("" if hw is None else f" +- {two_digits(hw)}")
 
 
 def main_chain(args):
@@ -181,7 +188,7 @@ def main_chain(args):
             if "step" in r:
                 w = r["step"]
                 hw = w["half_width"]
-                step = f"{w['difference']:+.4g}" + ("" if hw is None else f" +- {hw:.2g}")
+                step = f"{w['difference']:+.4g}" + ("" if hw is None else f" +- {two_digits(hw)}")
                 verdict = w["verdict"]
             print(f"| {label} | {r['n']} | {fmt(r['mean'], r['half_width'])} | {step} | "
                   f"{verdict} |")
@@ -189,6 +196,12 @@ def main_chain(args):
         pathlib.Path(args.out).write_text(json.dumps(
             {"ensembles": [str(p) for p, _ in loaded], "labels": labels, "statistics": table},
             indent=2) + "\n")
+    if keys:  # every step must agree on them
+        bad = sorted({f"{key} ({labels[i]})" for key, rows in table.items()
+                      for i, r in enumerate(rows)
+                      if i > 0 and r.get("step", {}).get("verdict") != "agree"})
+        print("PASS" if not bad else f"FAIL: {', '.join(bad)}")
+        return 1 if bad else 0
     return 0
 
 

@@ -20,7 +20,8 @@ import pathlib
 import subprocess
 import sys
 
-# the beam: h = 32.03 mm (the HSVA sheet), span 20 h, width 12 h, N layers of D = h / N
+# the beam: h = 32.03 mm (the HSVA sheet), span 20 h, width 12 h, N layers of D = h / N; the
+# supports and the platen are h in diameter for every N (as the calibration's beams)
 H = 0.03203
 
 
@@ -33,8 +34,8 @@ thickness = {H}
 particle_diameter = {d}
 [bending]
 span = {20 * H}
-support_diameter = {d}
-platen_diameter = {d}
+support_diameter = {H}
+platen_diameter = {H}
 cut = true
 kinematic = true
 [bond]

@@ -55,6 +55,12 @@ assert p[1]["step"]["verdict"] == "agree" and abs(p[2]["step"]["df"] - 2.0) < 1e
 assert abs(p[2]["step"]["half_width"] - 4.302653 / math.sqrt(3)) < 1e-5, p
 assert p[2]["step"]["verdict"] == "agree", p  # +2 within +- 2.48
 PY
+"$python" "$tool" --chain "$work/a" "$work/c" --only max_force_N > "$work/chain-ac.md" ||
+  fail "a c should agree in a chain"
+grep -q "^PASS" "$work/chain-ac.md" || fail "chain: no PASS line"
+"$python" "$tool" --chain "$work/a" "$work/c" "$work/b" --labels A,C,B --only max_force_N \
+  > "$work/chain-acb.md" && fail "the step C -> B differs"
+grep -q "^FAIL: max_force_N (B)" "$work/chain-acb.md" || fail "chain: no FAIL line"
 "$python" "$tool" --chain "$work/a" "$work/b" --labels A > /dev/null 2> "$work/lab.err" &&
   fail "one label for two ensembles was accepted"
 grep -q "1 labels for 2 ensembles" "$work/lab.err" || fail "labels message: $(cat "$work/lab.err")"

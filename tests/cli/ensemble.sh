@@ -105,19 +105,22 @@ expect() {  # expect REGEX ARGS...: exit code 2 and the message
 expect "give the number of runs" "$scenario" --out "$work/bad1" "${opts[@]}"
 expect "depends on run.seed" "$scenario" --runs 2 --out "$work/bad2" --duration 0.1
 # a sheet with nothing random has realisations where the structure's start is scattered across
-# its drive: each run draws its own shift, within the scatter, and records it
+# its drive: each run draws its own shift, within the scatter, into its resolved position
 "$icedem" ensemble "$scenario" --runs 2 --jobs 2 --out "$work/shift" --duration 0.02 \
   --set structure.lateral_scatter=0.005 --quiet > /dev/null 2> "$work/shift.err" ||
   fail "ensemble with structure.lateral_scatter: $(cat "$work/shift.err")"
-python3 - "$work/shift" <<'PY' || fail "lateral scatter"
-import json, sys
-d = sys.argv[1]
+"$icedem" check "$scenario" > "$work/unshifted.toml" || fail "check"
+python3 - "$work/shift" "$work/unshifted.toml" <<'PY' || fail "lateral scatter"
+import sys, tomllib
+d, plain = sys.argv[1], tomllib.load(open(sys.argv[2], "rb"))["structure"]["position"]
 y = []
 for run in ("run-001", "run-002"):
-    s = json.load(open(f"{d}/{run}/summary.json"))["structures"][0]["start_shift_m"]
-    assert s[0] == 0.0 and s[2] == 0.0 and abs(s[1]) <= 0.005, (run, s)
-    assert "lateral_scatter = 0.005" in open(f"{d}/{run}/scenario.resolved.toml").read(), run
-    y.append(s[1])
+    r = tomllib.load(open(f"{d}/{run}/scenario.resolved.toml", "rb"))
+    p = r["structure"]["position"]
+    assert p[0] == plain[0] and p[2] == plain[2] and abs(p[1] - plain[1]) <= 0.005, (run, p)
+    assert "lateral_scatter" not in r["structure"], run  # read back, it is not drawn again
+    assert "lateral_scatter = 0.005 m" in r["provenance"]["start_shift"], run
+    y.append(p[1])
 assert y[0] != y[1], y
 PY
 expect "sets the seed of each run" "$scenario" --runs 2 --out "$work/bad3" "${opts[@]}" --set run.seed=4

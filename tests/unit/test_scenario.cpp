@@ -344,22 +344,33 @@ TEST(ScenarioModel, LateralScatterShiftsTheStructureAcrossItsDriveByTheSeedsDraw
   const Scenario none = parse_scenario(base, "c");
   EXPECT_EQ(structure_shift(none, 0), Vec3{});
   EXPECT_EQ(structure_shift_note(none, "# "), "");
-  const Vec3 start = build_model(none, 1).sim->structures[0].position;
-  const Model plain = build_model(none, 1);
+  // keys written only where they differ from their default: a number at its default is left out
+  EXPECT_EQ(resolved_toml(none, "0").find("lateral_scatter"), std::string::npos);
+  EXPECT_EQ(resolved_toml(none, "0").find("shaft_height"), std::string::npos);
+  const Vec3 start = none.structures[0].position;
+  // a random sheet: its particles depend on the seed, and must not depend on the shift's draw
+  const auto random = [](int seed, bool scatter) {
+    std::vector<Override> ov{parse_override("ice.packing=random"),
+                             parse_override("run.seed=" + std::to_string(seed))};
+    if (scatter) ov.push_back(parse_override("structure.lateral_scatter=0.01"));
+    return parse_scenario(base, "c", ov);
+  };
   std::vector<double> drawn;
   for (int seed = 1; seed <= 40; ++seed) {
-    const Scenario s = parse_scenario(base, "c",
-                                      {parse_override("structure.lateral_scatter=0.01"),
-                                       parse_override("run.seed=" + std::to_string(seed))});
+    const Scenario s = random(seed, true);
     const Vec3 shift = structure_shift(s, 0);
-    // the cone moves along +x: the shift is along y, within +- 0.01 m
+    // the cone moves along +x: the shift is along y, within +- 0.01 m, and in the position
     EXPECT_EQ(shift.x, 0.0);
     EXPECT_EQ(shift.z, 0.0);
     EXPECT_LE(std::abs(shift.y), 0.01);
-    EXPECT_EQ(structure_shift(s, 0), shift);  // the same seed, the same draw
+    EXPECT_EQ(s.structures[0].position, start + shift);
+    EXPECT_EQ(structure_shift(random(seed, true), 0), shift);  // the same seed, the same draw
+    drawn.push_back(shift.y);
+    if (seed > 3) continue;
     const Model m = build_model(s, 1);
     EXPECT_EQ(m.sim->structures[0].position, start + shift);
     // the sheet is drawn from its own stream: the same particles as without the shift
+    const Model plain = build_model(random(seed, false), 1);
     ASSERT_EQ(m.sim->particles.size(), plain.sim->particles.size());
     for (std::size_t p = 0; p < m.sim->particles.size(); ++p) {
       ASSERT_EQ(m.sim->particles.x[p], plain.sim->particles.x[p]);
@@ -367,16 +378,27 @@ TEST(ScenarioModel, LateralScatterShiftsTheStructureAcrossItsDriveByTheSeedsDraw
     EXPECT_NE(structure_shift_note(s, "# ").find("structure.lateral_scatter = 0.01 m, seed " +
                                                  std::to_string(seed)),
               std::string::npos);
-    drawn.push_back(shift.y);
   }
   // 40 draws of u uniform in [-1, 1]: both signs, spread over most of the range
   const auto [lo, hi] = std::minmax_element(drawn.begin(), drawn.end());
   EXPECT_LT(*lo, -0.006);
   EXPECT_GT(*hi, 0.006);
-  // the resolved scenario keeps the key, so that a run read back draws the same shift
-  const Scenario s = parse_scenario(base, "c", {parse_override("structure.lateral_scatter=0.01")});
-  const Scenario back = parse_scenario(resolved_toml(s, "0"), "resolved.toml");
-  EXPECT_EQ(structure_shift(back, 0), structure_shift(s, 0));
+  // the resolved file holds the shifted position and no scatter: read back, it is the same
+  // structure, not shifted again; the draw is recorded in [provenance]
+  const Scenario s = random(3, true);
+  const std::string text = resolved_toml(s, "0");
+  EXPECT_EQ(text.find("\nlateral_scatter"), std::string::npos) << text;
+  EXPECT_NE(text.find("lateral_scatter = 0.01 m and the seed"), std::string::npos) << text;
+  EXPECT_NE(text.find("start_shift = \"cone: (0, "), std::string::npos) << text;
+  const Scenario back = parse_scenario(text, "resolved.toml");
+  EXPECT_EQ(back.structures[0].position, s.structures[0].position);
+  EXPECT_EQ(resolved_toml(back, "0").find("start_shift"), std::string::npos);
+  // a structure pushed against by the ice, standing still: across the ice's motion (+x), y again
+  const Scenario pushed =
+      parse_scenario(with("structure", "velocity = 0.0") + "[boundary]\npush_velocity = 0.1\n", "c",
+                     {parse_override("structure.lateral_scatter=0.01")});
+  EXPECT_EQ(pushed.structures[0].start_shift.x, 0.0);
+  EXPECT_NE(pushed.structures[0].start_shift.y, 0.0);
 }
 
 TEST(ScenarioModel, PushedEdgeMovesTheIce) {

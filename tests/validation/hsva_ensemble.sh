@@ -12,7 +12,10 @@ shift 4
 # shellcheck source=../../tools/hsva-short.sh
 source "$src/tools/hsva-short.sh"
 if [ -f "$out/ensemble.json" ]; then
-  made=$(sed -n 's/^ *"icedem_version": "\(.*\)",$/\1/p' "$out/ensemble.json")
+  # every version that worked on it (icedem_versions; an older ensemble names one)
+  made=$(python3 -c 'import json, sys; j = json.load(open(sys.argv[1]))
+print(" ".join(j.get("icedem_versions", [j.get("icedem_version", "unknown")])))' \
+    "$out/ensemble.json")
   this=$("$icedem" --version | sed 's/^icedem //')
   if [ "$made" != "$this" ] && [ "${ICEDEM_KEEP_ENSEMBLES:-0}" != 1 ]; then
     echo "$out was made by icedem $made; this build is $this: delete it to run it again with" \

@@ -210,6 +210,9 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
       e.scenario_file = file;
       e.sets = sets;
       seeds = planned;
+      e.versions = j.contains("icedem_versions")
+                       ? j.at("icedem_versions").get<std::vector<std::string>>()
+                       : std::vector<std::string>{j.at("icedem_version").get<std::string>()};
       e.hash = plan_hash(file, parse_overrides(sets));
       if (e.hash != j.at("plan_hash").get<std::uint64_t>()) {
         throw InputError(file, 0, "",
@@ -264,7 +267,7 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
     const Scenario& f = e.runs.front().scenario;
     const bool shifted =
         std::any_of(f.structures.begin(), f.structures.end(),
-                    [](const StructureScenario& st) { return st.lateral_scatter > 0.0; });
+                    [](const StructureScenario& st) { return st.shift_drawn_from > 0.0; });
     if (e.runs.size() > 1 && f.ice.packing != Packing::random &&
         f.bond.strength_distribution == StrengthDistribution::constant &&
         f.ice.size_dispersion == 0.0 && f.ice.position_jitter == 0.0 && !shifted) {
@@ -273,6 +276,9 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
                        "same: give ice.packing = \"random\", bond.strength_distribution, "
                        "ice.size_dispersion, ice.position_jitter or structure.lateral_scatter");
     }
+  }
+  if (e.versions.empty() || e.versions.back() != icedem::version) {
+    e.versions.emplace_back(icedem::version);
   }
   // the geometry of the first run is built once before anything runs or the folder is touched
   if (!o.resume) (void)build_model(e.runs.front().scenario);
@@ -298,6 +304,7 @@ void prepare_ensemble_folder(const Ensemble& e, bool force) {
   }
   nlohmann::ordered_json j;
   j["icedem_version"] = icedem::version;
+  j["icedem_versions"] = e.versions;
   j["status"] = "running";
   j["scenario"] = e.scenario_file;
   j["set"] = e.sets;
@@ -404,6 +411,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
 void write_ensemble_statistics(Ensemble& e) {
   nlohmann::ordered_json j;
   j["icedem_version"] = icedem::version;
+  j["icedem_versions"] = e.versions;
   std::size_t completed = 0, unfinished = 0;
   for (EnsembleRun& r : e.runs) {
     // a run that failed to start or resume left no summary: its failure stands

@@ -66,6 +66,9 @@ struct Ensemble {
   double run_progress_every = 2.0;
   bool resume = false;
   std::uint64_t hash = 0;  // of the scenario of every run but its seed
+  // every icedem version that worked on the ensemble, in order (a resume by another build adds
+  // its own): written as icedem_versions, so that a mixed ensemble says so
+  std::vector<std::string> versions;
   std::vector<EnsembleRun> runs;
 };
 

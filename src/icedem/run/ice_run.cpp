@@ -30,6 +30,7 @@ std::uint64_t scenario_hash(Scenario s) {
   s.output.progress_interval = 1.0;
   s.source.clear();
   s.bond.derived.reset();  // a resumed run reads the resolved file, which holds the strength itself
+  for (StructureScenario& st : s.structures) st.shift_drawn_from = 0.0;  // and the shifted start
   Fnv1a h;
   h.text(resolved_toml(s, ""));
   return h.h;
@@ -381,11 +382,9 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   nlohmann::json structures = nlohmann::json::array();
   for (std::size_t k = 0; k < sim().structures.size(); ++k) {
     const Vec3& d = model_.drive[k];
-    const Vec3 shift = k < scenario_.structures.size() ? structure_shift(scenario_, k) : Vec3{};
     structures.push_back({{"name", sim().structures[k].name},
                           {"max_ice_load_N", state_.max_load[k]},
-                          {"drive_direction", {d.x, d.y, d.z}},
-                          {"start_shift_m", {shift.x, shift.y, shift.z}}});
+                          {"drive_direction", {d.x, d.y, d.z}}});
   }
   j["structures"] = structures;
   // the largest ice load of any step; the analysis adds max_force_N, that of the sampled record

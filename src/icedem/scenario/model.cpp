@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <random>
 #include <stdexcept>
 
 #include "icedem/engine/timestep.hpp"
@@ -82,29 +81,17 @@ SheetSpec sheet_spec(const Scenario& s) {
 
 }  // namespace
 
-Vec3 structure_shift(const Scenario& s, std::size_t k) {
-  const StructureScenario& st = s.structures.at(k);
-  if (!(st.lateral_scatter > 0.0)) return {};
-  // its own stream per structure: the sheet's and the bonds' draws stay as they are
-  std::mt19937_64 gen(static_cast<std::uint64_t>(s.run.seed) ^ 0xbb67ae8584caa73bULL ^
-                      (0x9e3779b97f4a7c15ULL * (k + 1)));
-  const double u = 2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0;
-  Vec3 across = cross(Vec3{0.0, 0.0, 1.0}, st.direction);
-  const double len = norm(across);
-  across = len > 1e-12 ? across / len : Vec3{0.0, 1.0, 0.0};
-  return st.lateral_scatter * u * across;
-}
+Vec3 structure_shift(const Scenario& s, std::size_t k) { return s.structures.at(k).start_shift; }
 
 std::string structure_shift_note(const Scenario& s, std::string_view prefix) {
   std::string out;
-  for (std::size_t k = 0; k < s.structures.size(); ++k) {
-    const Vec3 shift = structure_shift(s, k);
-    if (!(s.structures[k].lateral_scatter > 0.0)) continue;
+  for (const StructureScenario& st : s.structures) {
+    if (!(st.shift_drawn_from > 0.0)) continue;
+    const Vec3& d = st.start_shift;
     out += fmt::format(
         "{}{} starts shifted across the drive by ({:.4g}, {:.4g}, {:.4g}) m ({}.lateral_scatter "
         "= {:g} m, seed {})\n",
-        prefix, s.structures[k].name, shift.x, shift.y, shift.z, s.structures[k].key_prefix,
-        s.structures[k].lateral_scatter, s.run.seed);
+        prefix, st.name, d.x, d.y, d.z, st.key_prefix, st.shift_drawn_from, s.run.seed);
   }
   return out;
 }
@@ -247,7 +234,7 @@ Model build_model(const Scenario& s, int threads) {
     const StructureScenario& st = s.structures[k];
     Structure str{st.name,
                   make_shape(s, st),
-                  st.position + structure_shift(s, k),
+                  st.position,
                   st.velocity * st.direction,
                   contact_law(s.wall_contact),
                   {},

@@ -36,9 +36,9 @@ struct Model {
 // (unless allowed) throw InputError naming the key.
 Model build_model(const Scenario& s, int threads = -1);
 
-// The shift of structure k's start position across its drive that structure.lateral_scatter
-// draws from run.seed (zero where lateral_scatter is 0): horizontal and normal to the
-// structure's direction (along y where the direction is vertical), each structure its own draw.
+// The shift of structure k's start position across its drive that structure.lateral_scatter drew
+// from run.seed, already part of its `position` (zero where none was drawn): horizontal and
+// normal to the relative motion of structure and ice, each structure its own draw.
 Vec3 structure_shift(const Scenario& s, std::size_t k);
 
 // One line per shifted structure, each starting with `prefix`: "cone starts shifted across the

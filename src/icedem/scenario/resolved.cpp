@@ -43,6 +43,14 @@ std::string resolved_toml(const Scenario& s, const std::string& version) {
                                   d.flexural_strength, d.diameter_ratio, d.fitted_strength,
                                   d.reference_bond_strength, d.fit));
   }
+  std::string shifts;
+  for (const StructureScenario& st : s.structures) {
+    if (!(st.shift_drawn_from > 0.0)) continue;
+    shifts += fmt::format("{}{}: ({}, {}, {}) m from {}.lateral_scatter = {} m and the seed",
+                          shifts.empty() ? "" : "; ", st.name, st.start_shift.x, st.start_shift.y,
+                          st.start_shift.z, st.key_prefix, st.shift_drawn_from);
+  }
+  if (!shifts.empty()) provenance.insert("start_shift", shifts);  // `position` holds it
   root.insert("provenance", std::move(provenance));
   // the schema's keys, each section's sorted by name (a toml::table is): the members are only
   // read through the slots

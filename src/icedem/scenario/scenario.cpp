@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -590,6 +591,32 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
   return out;
 }
 
+namespace {
+
+// structure.lateral_scatter: each structure's start moves across the relative motion of it and
+// the ice (horizontally; along y where that motion is vertical or nil) by a u, u uniform in
+// [-1, 1], from a stream of its own per structure (the sheet's and the bonds' draws of the same
+// seed stay as they are). The shift goes into `position`; lateral_scatter becomes 0.
+void resolve_start_shifts(Scenario& s) {
+  for (std::size_t k = 0; k < s.structures.size(); ++k) {
+    StructureScenario& st = s.structures[k];
+    if (!(st.lateral_scatter > 0.0)) continue;
+    std::mt19937_64 gen(static_cast<std::uint64_t>(s.run.seed) ^ 0xbb67ae8584caa73bULL ^
+                        (0x9e3779b97f4a7c15ULL * (k + 1)));
+    const double u = 2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0;
+    const Vec3 motion = st.velocity * st.direction + Vec3{s.boundary.push_velocity, 0.0, 0.0};
+    Vec3 across = cross(Vec3{0.0, 0.0, 1.0}, motion);
+    const double len = norm(across);
+    across = len > 1e-12 * norm(motion) && len > 0.0 ? across / len : Vec3{0.0, 1.0, 0.0};
+    st.start_shift = st.lateral_scatter * u * across;
+    st.position += st.start_shift;
+    st.shift_drawn_from = st.lateral_scatter;
+    st.lateral_scatter = 0.0;
+  }
+}
+
+}  // namespace
+
 Scenario parse_scenario(const std::string& text, const std::string& file,
                         const std::vector<Override>& overrides) {
   toml::table root;
@@ -634,6 +661,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file,
                                                          s.output.force_interval, s.run.time_step));
     }
     read_section(r, t, "analysis");
+    resolve_start_shifts(s);
   } catch (const InputError& e) {
     first = e;
   }

@@ -112,11 +112,15 @@ struct StructureScenario {
   std::string key_prefix;  // "structure" or "structure.NAME": how its keys are addressed
   StructureKind kind{};
   Vec3 position;  // start position of the local origin [m]
-  // the start position moves across the drive by lateral_scatter u, u uniform in [-1, 1] drawn
-  // from run.seed (structure_shift in scenario/model.hpp) [m]; 0: none
+  // structure.lateral_scatter as read [m]: the start position moves across the drive by
+  // lateral_scatter u, u uniform in [-1, 1] drawn from run.seed. parse_scenario adds the shift to
+  // `position` and sets lateral_scatter to 0, so that the resolved file, which holds the shifted
+  // position, reads back to the same structure
   double lateral_scatter{};
-  double velocity{};  // prescribed speed along `direction` [m/s]
-  Vec3 direction;     // unit vector of the motion
+  Vec3 start_shift;             // the shift drawn and added to `position` [m] (records only)
+  double shift_drawn_from = 0;  // the lateral_scatter it was drawn from [m] (records only)
+  double velocity{};            // prescribed speed along `direction` [m/s]
+  Vec3 direction;               // unit vector of the motion
   // cone
   double waterline_diameter{}, cone_angle_deg{}, top_diameter{}, height{};
   double shaft_height{};  // [m] above the cone's top; 0: none

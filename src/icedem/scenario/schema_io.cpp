@@ -203,6 +203,9 @@ std::optional<Value> resolved_value(Target& t, const Key& k, ScenarioKind kind) 
     const auto* b = std::get_if<bool>(&*v);
     const auto* db = std::get_if<bool>(&d.value);
     if (b != nullptr && db != nullptr && *b == *db) return std::nullopt;
+    const auto* x = std::get_if<double>(&*v);
+    const auto* dx = std::get_if<double>(&d.value);
+    if (x != nullptr && dx != nullptr && *x == *dx) return std::nullopt;
   }
   return v;
 }

@@ -176,14 +176,16 @@ std::vector<Key> structure_and_run_keys() {
        .dim = Dim::length,
        .def = constant(0.0),
        .range = non_negative,
-       .doc = "the start position moves across the drive (horizontally, normal to `direction`) "
-              "by a u, u uniform in [-1, 1], one draw per structure from `run.seed`: where the "
-              "structure meets a lattice sheet's rows is then a realisation, so that a sheet "
-              "with nothing random has an ensemble (D/2 samples one lattice pitch); 0: none",
+       .doc = "a [m]: the start position moves across the drive (horizontally, normal to the "
+              "relative motion of structure and ice) by a u, u uniform in [-1, 1], one draw per "
+              "structure from `run.seed`, so that where the structure meets a lattice sheet's "
+              "rows is a realisation and a sheet with nothing random has an ensemble (D/2 samples "
+              "one lattice pitch); 0: none. The resolved file holds the shifted `position` (and "
+              "the draw in `[provenance]`)",
        .to = of_structure(&StructureScenario::lateral_scatter),
        .read_by = sheet_runs,
        .structure_kinds = all_structures,
-       .write = Key::unless_default},
+       .write = Key::never},  // written instead: the shifted position it draws
       // [boundary]
       {.name = "boundary.x_min",
        .def = constant(std::string("free")),
@@ -238,7 +240,8 @@ std::vector<Key> structure_and_run_keys() {
        .to = in(&Scenario::run, &RunScenario::time_step_safety)},
       {.name = "run.seed",
        .def = constant(std::int64_t{1}),
-       .doc = "seed of every random choice (size dispersion, jitter); recorded with the results",
+       .doc = "seed of every random choice (the random packing, size dispersion, jitter, bond "
+              "strength scatter, structure.lateral_scatter); recorded with the results",
        .to = in(&Scenario::run, &RunScenario::seed),
        .int_lo = 0,
        .int_hi = INT64_MAX},
