@@ -608,7 +608,7 @@ void resolve_start_shifts(Scenario& s) {
     Vec3 across = cross(Vec3{0.0, 0.0, 1.0}, motion);
     const double len = norm(across);
     across = len > 1e-12 * norm(motion) && len > 0.0 ? across / len : Vec3{0.0, 1.0, 0.0};
-    st.start_shift = st.lateral_scatter * u * across;
+    st.start_shift = st.lateral_scatter * u * across + Vec3{};  // + 0: no -0 in the records
     st.position += st.start_shift;
     st.shift_drawn_from = st.lateral_scatter;
     st.lateral_scatter = 0.0;
