@@ -73,15 +73,15 @@ std::string plate_lines(const Model& m, const Scenario& s) {
       s.ice.density * h);
   const char* which = s.ice.packing == Packing::square ? "square lattice, bending along the rows"
                       : s.ice.packing == Packing::hexagonal ? "hexagonal lattice, isotropic"
-                                                            : "one random layer, measured by "
+                                                            : "random sheet, measured by "
                                                               "bending tests (docs/models.md)";
   if (m.plate_rigidity) {
     out += fmt::format("# plate rigidity of the sheet D_p = {:.4g} N m ({}), l_c = {}\n",
                        *m.plate_rigidity, which, length(*m.plate_rigidity));
   } else {
     out += random ? "# plate rigidity of the sheet: measured only for one random layer of size "
-                    "dispersion 0 to 0.2 with bond Ks = Kn / 10, contact Kn = bond Kn and "
-                    "radius multiplier 1 (tools/isotropy.py, docs/models.md)\n"
+                    "dispersion 0 to 0.2, or two of 0.2, with bond Ks = Kn / 10, contact Kn = "
+                    "bond Kn and radius multiplier 1 (tools/isotropy.py, docs/models.md)\n"
                   : fmt::format(
                         "# plate rigidity of the sheet: no lattice theory for {} {} "
                         "layers\n",

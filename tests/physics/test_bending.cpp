@@ -120,6 +120,28 @@ TEST(PlateRigidity, OneRandomLayerIsTheMeasuredShareOfTheSquareLattice) {
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, stiff_shear, kKn, 1.0));
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, bond, 2 * kKn, 1.0));
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.2, d, bond, kKn, 0.8));
+}
+
+TEST(PlateRigidity, TwoRandomLayersAreTheMeasuredShareOfTheTwoLayerSquareLattice) {
+  const ParallelBondLaw bond{kKn, kKs, 0.6e6, 0.6e6, 0.0};
+  const double d = 0.5 * 0.03203;
+  const double square = *lattice_plate_rigidity(Packing::square, 2, 0.0, d, bond, kKn, 1.0);
+  const double s2 = *random_over_square_rigidity(0.2, 2);
+  // measured (docs/models.md): softer than the square lattice, and a smaller share than one
+  // random layer's, whose bending the bonds' own moments carry alone
+  EXPECT_GT(s2, 0.5);
+  EXPECT_LT(s2, *random_over_square_rigidity(0.2, 1));
+  EXPECT_NEAR(*lattice_plate_rigidity(Packing::random, 2, 0.2, d, bond, kKn, 1.0), s2 * square,
+              1e-9 * square);
+  // the ratio is of the stiffnesses' scale alone
+  const ParallelBondLaw soft{0.5 * kKn, 0.5 * kKs, 0.6e6, 0.6e6, 0.0};
+  EXPECT_NEAR(*lattice_plate_rigidity(Packing::random, 2, 0.2, d, soft, 0.5 * kKn, 1.0),
+              0.5 * s2 * square, 1e-9 * square);
+  // measured at s = 0.2 only, and for no other layer count
+  EXPECT_FALSE(random_over_square_rigidity(0.1, 2));
+  EXPECT_FALSE(random_over_square_rigidity(0.2, 3));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 2, 0.0, d, bond, kKn, 1.0));
+  EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 3, 0.2, d / 1.5, bond, kKn, 1.0));
   // not measured: several random layers, a dispersion beyond 0.2
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 2, 0.0, d / 2, bond, kKn, 1.0));
   EXPECT_FALSE(lattice_plate_rigidity(Packing::random, 1, 0.3, d, bond, kKn, 1.0));

@@ -90,12 +90,19 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double d, double spa
   return t;
 }
 
-std::optional<double> random_over_square_rigidity(double size_dispersion) {
-  // mean EI/b of 45 cut random beams over that of the square beams along their rows, both from
+std::optional<double> random_over_square_rigidity(double size_dispersion, int layers) {
+  // mean EI/b of the cut random beams over that of the square beams along their rows, both from
   // the same run of tools/isotropy.py (docs/models.md, "Isotropy")
-  constexpr double equal_spheres = 0.9448, dispersed = 0.9287;  // s = 0 and s = 0.2
   constexpr double measured_to = 0.2;
-  if (!(size_dispersion >= 0.0 && size_dispersion <= measured_to)) return std::nullopt;
+  if (layers == 2) {  // 24 beams of two layers of D = h / 2, s = 0.2 only: 356.8 / 499.85 N m
+    constexpr double two_layers_dispersed = 0.7139;
+    if (std::fabs(size_dispersion - measured_to) > 1e-9) return std::nullopt;
+    return two_layers_dispersed;
+  }
+  constexpr double equal_spheres = 0.9448, dispersed = 0.9287;  // 45 beams each, s = 0 and 0.2
+  if (layers != 1 || !(size_dispersion >= 0.0 && size_dispersion <= measured_to)) {
+    return std::nullopt;
+  }
   return equal_spheres + (dispersed - equal_spheres) * size_dispersion / measured_to;
 }
 
@@ -109,10 +116,10 @@ std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double
     const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); };
     const bool measured =
         same(bond.ks, 0.1 * bond.kn) && same(contact_kn, bond.kn) && same(radius_multiplier, 1.0);
-    const std::optional<double> ratio = random_over_square_rigidity(size_dispersion);
-    if (layers != 1 || !ratio || !measured) return std::nullopt;
-    return *ratio *
-           *lattice_plate_rigidity(Packing::square, 1, 0.0, d, bond, contact_kn, radius_multiplier);
+    const std::optional<double> ratio = random_over_square_rigidity(size_dispersion, layers);
+    if (!ratio || !measured) return std::nullopt;
+    return *ratio * *lattice_plate_rigidity(Packing::square, layers, 0.0, d, bond, contact_kn,
+                                            radius_multiplier);
   }
   if (packing == Packing::square) {
     // the span only sets the slopes, not EI

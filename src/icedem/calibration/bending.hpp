@@ -48,19 +48,22 @@ LatticeBeamTheory lattice_beam_theory(int layers, int rows, double diameter, dou
 // diameter d. Square packing, bending along the rows: the beam theory's EI above for one row,
 // divided by D (k_b = Kn Rb^2 / 4 for one layer). Hexagonal packing, one layer: the isotropic
 // (2 / sqrt 3)(9/8 k_b + 3/8 k_t), k_t = Ks Rb^2 / 2 (docs/models.md). Random packing, one layer
-// of size dispersion 0 to 0.2 with the measurement's stiffness ratios (bond Ks = Kn / 10, contact
-// Kn = bond Kn, radius multiplier 1): no theory, but measured (random_over_square_rigidity).
+// of size dispersion 0 to 0.2 or two layers of 0.2, with the measurement's stiffness ratios (bond
+// Ks = Kn / 10, contact Kn = bond Kn, radius multiplier 1): no theory, but measured
+// (random_over_square_rigidity times the square lattice's rigidity of as many layers).
 // Otherwise nullopt.
 std::optional<double> lattice_plate_rigidity(Packing packing, int layers, double size_dispersion,
                                              double d, const ParallelBondLaw& bond,
                                              double contact_kn, double radius_multiplier);
 
-// The bending rigidity of beams cut from one random layer over that of square beams of the same
-// bonds, measured by tools/isotropy.py (docs/models.md: 15 seeds at each of 0, 45 and 90 degrees,
-// Table 2's stiffnesses, D = h = 32.03 mm) at size dispersion 0 and 0.2, and linear between;
-// nullopt outside [0, 0.2]. Both rigidities are linear in the stiffnesses and the same function
-// of D, so the ratio carries to other bonds and diameters with Table 2's stiffness ratios.
-std::optional<double> random_over_square_rigidity(double size_dispersion);
+// The bending rigidity of beams cut from random sheets over that of square beams of the same
+// bonds and layers, measured by tools/isotropy.py (docs/models.md, "Isotropy"; Table 2's
+// stiffnesses, h = 32.03 mm): one layer (15 seeds at each of 0, 45 and 90 degrees) at size
+// dispersion 0 and 0.2 and linear between, nullopt outside [0, 0.2]; two layers of D = h / 2
+// (8 seeds at each angle) at size dispersion 0.2 only; nullopt for other layer counts. Both
+// rigidities are linear in the stiffnesses and the same function of D, so the ratio carries to
+// other bonds and diameters with Table 2's stiffness ratios.
+std::optional<double> random_over_square_rigidity(double size_dispersion, int layers = 1);
 
 // A beam sawn from a sheet: a sheet of beam's packing (and seed) large enough for the beam's
 // rectangle (beam.length x beam.width, centred on the origin) in any orientation is made and

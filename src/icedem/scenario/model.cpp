@@ -180,14 +180,15 @@ Model build_model(const Scenario& s, int threads) {
     lc = std::pow(*rigidity / (s.water.density * s.run.gravity), 0.25);
   if (s.water.plate_added_mass) {
     if (!lc) {
-      throw s.error("water.plate_added_mass",
-                    s.run.gravity > 0.0
-                        ? "no plate rigidity is known for this sheet (square packing, one "
-                          "hexagonal layer, or one random layer of size dispersion 0 to 0.2 "
-                          "with bond Ks = Kn / 10, contact Kn = bond Kn and radius multiplier "
-                          "1, as measured), so its characteristic length is not either"
-                        : "needs gravity (run.gravity > 0): the characteristic length "
-                          "(D_p / (rho_w g))^(1/4) is infinite without it");
+      throw s.error(
+          "water.plate_added_mass",
+          s.run.gravity > 0.0
+              ? "no plate rigidity is known for this sheet (square packing, one "
+                "hexagonal layer, one random layer of size dispersion 0 to 0.2 or two "
+                "of 0.2, with bond Ks = Kn / 10, contact Kn = bond Kn and radius multiplier "
+                "1, as measured), so its characteristic length is not either"
+              : "needs gravity (run.gravity > 0): the characteristic length "
+                "(D_p / (rho_w g))^(1/4) is infinite without it");
     }
     // rho_w L / (2 pi) per unit area with L = 2 pi l_c, shared by the prisms of a column in
     // proportion to their submerged volume, which totals the draft rho_i / rho_w x layers x D

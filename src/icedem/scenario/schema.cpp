@@ -375,8 +375,9 @@ std::vector<Key> sheet_keys() {
        .doc = "the water under the deforming plate adds rho_w l_c per unit area (rho_w L / (2 pi) "
               "of potential flow, L = 2 pi l_c, l_c the sheet's characteristic length) to the "
               "vertical inertia only; needs `ice.mass_model = \"solid\"` and a sheet whose "
-              "rigidity is known (square, one hexagonal layer, or one random layer of size "
-              "dispersion 0 to 0.2 with Table 2's stiffness ratios: docs/models.md)",
+              "rigidity is known (square, one hexagonal layer, one random layer of size "
+              "dispersion 0 to 0.2 or two of 0.2, with Table 2's stiffness ratios: "
+              "docs/models.md)",
        .to = in(&Scenario::water, &WaterScenario::plate_added_mass),
        .read_by = sheet_runs,
        .write = Key::unless_default},
