@@ -29,7 +29,7 @@ import sys
 import tomllib
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from compare_ensembles import t975  # noqa: E402  (the Student-t quantile, beside this script)
+from compare_ensembles import t975, two_digits  # noqa: E402  (beside this script)
 
 # a peak is ended by the first breaking event in [t_peak - BEFORE, t_peak + AFTER] [s]
 BEFORE, AFTER = 0.02, 0.2
@@ -152,7 +152,7 @@ def fmt(st):
         return "-"
     if st["ci95_half_width"] is None:
         return f"{st['mean']:.4g}"
-    return f"{st['mean']:.4g} +- {st['ci95_half_width']:.2g}"
+    return f"{st['mean']:.4g} +- {two_digits(st['ci95_half_width'])}"
 
 
 def main():

@@ -81,4 +81,13 @@ assert (r["peaks_ended_short"], r["peaks_ended_long"], r["peaks_ended_none"]) ==
 assert (r["mean_peak_ended_short_N"], r["mean_peak_ended_long_N"],
         r["mean_peak_ended_none_N"]) == (10, 30, 50), r
 PY
+# the table's half-widths have two digits and no exponent (120, not 1.2e+02)
+"$python" - "$tool" <<'PY' || fail "number format"
+import pathlib, sys
+sys.path.insert(0, str(pathlib.Path(sys.argv[1]).parent))
+from failure_map import fmt
+assert fmt({"mean": 432.3, "ci95_half_width": 120.4}) == "432.3 +- 120", fmt({"mean": 432.3, "ci95_half_width": 120.4})
+assert fmt({"mean": 0.137, "ci95_half_width": 0.0095}) == "0.137 +- 0.0095"
+assert fmt({"mean": 1080, "ci95_half_width": None}) == "1080"
+PY
 echo PASS

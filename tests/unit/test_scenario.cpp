@@ -342,7 +342,7 @@ TEST(ScenarioModel, BuildsTheFloatingSheetAndTheCone) {
 
 TEST(ScenarioModel, LateralScatterShiftsTheStructureAcrossItsDriveByTheSeedsDraw) {
   const Scenario none = parse_scenario(base, "c");
-  EXPECT_EQ(structure_shift(none, 0), Vec3{});
+  EXPECT_EQ(none.structures[0].start_shift, Vec3{});
   EXPECT_EQ(structure_shift_note(none, "# "), "");
   // keys written only where they differ from their default: a number at its default is left out
   EXPECT_EQ(resolved_toml(none, "0").find("lateral_scatter"), std::string::npos);
@@ -358,13 +358,13 @@ TEST(ScenarioModel, LateralScatterShiftsTheStructureAcrossItsDriveByTheSeedsDraw
   std::vector<double> drawn;
   for (int seed = 1; seed <= 40; ++seed) {
     const Scenario s = random(seed, true);
-    const Vec3 shift = structure_shift(s, 0);
+    const Vec3 shift = s.structures[0].start_shift;
     // the cone moves along +x: the shift is along y, within +- 0.01 m, and in the position
     EXPECT_EQ(shift.x, 0.0);
     EXPECT_EQ(shift.z, 0.0);
     EXPECT_LE(std::abs(shift.y), 0.01);
     EXPECT_EQ(s.structures[0].position, start + shift);
-    EXPECT_EQ(structure_shift(random(seed, true), 0), shift);  // the same seed, the same draw
+    EXPECT_EQ(random(seed, true).structures[0].start_shift, shift);  // the same seed, the same draw
     drawn.push_back(shift.y);
     if (seed > 3) continue;
     const Model m = build_model(s, 1);

@@ -4,6 +4,7 @@
 
 #include "icedem/generate/bonding.hpp"
 #include "icedem/generate/sheet.hpp"
+#include "icedem/math/uniform.hpp"
 
 namespace icedem {
 
@@ -23,10 +24,7 @@ std::unique_ptr<Simulation> make_bench_sheet(const BenchSheetSpec& spec) {
   make_sheet(sheet, sim->particles);
   bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * d);
   std::mt19937_64 gen(spec.seed);
-  // portable uniform in [-1, 1) mm/s (std distributions differ between standard libraries)
-  auto uniform = [&gen] {
-    return (static_cast<double>(gen() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * 1e-3;
-  };
+  auto uniform = [&gen] { return uniform_pm1(gen) * 1e-3; };  // [-1, 1) mm/s
   ParticleStore& ps = sim->particles;
   for (std::size_t p = 0; p < ps.size(); ++p) {
     const int c = static_cast<int>(p % static_cast<std::size_t>(spec.nx));

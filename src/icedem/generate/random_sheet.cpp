@@ -6,12 +6,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "icedem/math/uniform.hpp"
+
 namespace icedem {
 
 namespace {
-
-// Portable uniform number in [0, 1) (the standard distributions differ between libraries).
-double uniform01(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
 
 // A uniform grid of cells of the largest diameter, rebuilt from the positions on demand.
 class Grid {

@@ -9,15 +9,11 @@
 
 #include "icedem/generate/random_sheet.hpp"
 #include "icedem/generate/triangulation.hpp"
+#include "icedem/math/uniform.hpp"
 
 namespace icedem {
 
 namespace {
-// Portable uniform number in [-1, 1) (the standard distributions differ between libraries).
-double uniform_pm1(std::mt19937_64& gen) {
-  return static_cast<double>(gen() >> 11) * 0x1.0p-53 * 2.0 - 1.0;
-}
-
 // The power cells and triangulation edges of each layer (all layers have one pattern in x, y
 // for random packing; the lattices' layers are triangulated one by one) and the area fraction.
 void describe_layers(const ParticleStore& ps, SheetInfo& info, double d) {

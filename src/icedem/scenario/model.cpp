@@ -81,8 +81,6 @@ SheetSpec sheet_spec(const Scenario& s) {
 
 }  // namespace
 
-Vec3 structure_shift(const Scenario& s, std::size_t k) { return s.structures.at(k).start_shift; }
-
 std::string structure_shift_note(const Scenario& s, std::string_view prefix) {
   std::string out;
   for (const StructureScenario& st : s.structures) {

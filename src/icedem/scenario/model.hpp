@@ -36,11 +36,6 @@ struct Model {
 // (unless allowed) throw InputError naming the key.
 Model build_model(const Scenario& s, int threads = -1);
 
-// The shift of structure k's start position across its drive that structure.lateral_scatter drew
-// from run.seed, already part of its `position` (zero where none was drawn): horizontal and
-// normal to the relative motion of structure and ice, each structure its own draw.
-Vec3 structure_shift(const Scenario& s, std::size_t k);
-
 // One line per shifted structure, each starting with `prefix`: "cone starts shifted across the
 // drive by (0, 0.0031, 0) m (structure.lateral_scatter = 0.016 m, seed 3)"; "" if none is.
 std::string structure_shift_note(const Scenario& s, std::string_view prefix);

@@ -15,6 +15,7 @@
 
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/math/uniform.hpp"
 #include "icedem/scenario/reader.hpp"
 #include "icedem/scenario/schema.hpp"
 
@@ -603,7 +604,7 @@ void resolve_start_shifts(Scenario& s) {
     if (!(st.lateral_scatter > 0.0)) continue;
     std::mt19937_64 gen(static_cast<std::uint64_t>(s.run.seed) ^ 0xbb67ae8584caa73bULL ^
                         (0x9e3779b97f4a7c15ULL * (k + 1)));
-    const double u = 2.0 * (static_cast<double>(gen() >> 11) * 0x1.0p-53) - 1.0;
+    const double u = uniform_pm1(gen);
     const Vec3 motion = st.velocity * st.direction + Vec3{s.boundary.push_velocity, 0.0, 0.0};
     Vec3 across = cross(Vec3{0.0, 0.0, 1.0}, motion);
     const double len = norm(across);
