@@ -8,6 +8,7 @@ and differ when it does not; with fewer than two runs on either side nothing can
 usage: tools/compare_ensembles.py ENSEMBLE_A ENSEMBLE_B [--only KEY,KEY] [--out FILE.json]
        tools/compare_ensembles.py --chain E1 E2 E3 ... [--labels L1,L2,...] [--only KEY,KEY]
                                   [--out FILE.json]
+       tools/compare_ensembles.py ENSEMBLE --run RUN_FOLDER [--only KEY,KEY] [--out FILE.json]
 ENSEMBLE_* is an ensemble folder or its ensemble.json. With --chain (an ablation: each ensemble
 one change from the one before), prints per statistic each ensemble's mean with its 95 %
 Student-t interval and each step's difference from the one before with its Welch interval; with
@@ -16,7 +17,14 @@ many steps and statistics, about one in twenty "differ" is expected by chance al
 exits 1 when any of those statistics differ (or cannot be compared), 0 otherwise (a check that
 a change, e.g. the time step halved, leaves them alone within what the ensembles can tell: few or
 scattered runs give wide intervals, which agree easily, so read the half-widths too). An
-ensemble that is not finished is refused."""
+ensemble that is not finished is refused.
+
+With --run, one run (a run folder's analysis.json and summary.json, read as icedem ensemble reads
+its runs) is set against the ensemble's 95 % prediction interval for one new run, mean +-
+t_{0.975, n-1} sd sqrt(1 + 1/n): a statistic of the run outside it differs from the ensemble by
+more than the ensemble's own scatter, one inside it does not (and a single run cannot tell an
+effect smaller than that scatter). With --only, exits 1 when any of those statistics lies outside
+(or cannot be compared)."""
 import argparse
 import json
 import math
@@ -122,6 +130,76 @@ def compare(a, b, keys=None):
     return rows
 
 
+def run_statistics(folder):
+    """A run folder's statistics under the ensemble's keys (as icedem ensemble reads a run: no
+    mean peak without a peak, no median interval without two)."""
+    d = pathlib.Path(folder)
+    try:
+        a = json.loads((d / "analysis.json").read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{d}: no analysis of the run ({e}): analyse it with icedem analyze")
+    count = a.get("peak_count", 0)
+    s = {"max_force_N": a.get("max_force_N"), "peak_count": count,
+         "mean_peak_force_N": a.get("mean_peak_force_N") if count >= 1 else None,
+         "median_peak_interval_s": a.get("median_peak_interval_s") if count >= 2 else None,
+         "dominant_frequency_Hz": a.get("dominant_frequency_Hz"),
+         "median_breaking_length_m": a.get("breaking_length", {}).get("median_m")}
+    try:
+        s["broken_bonds"] = json.loads((d / "summary.json").read_text()).get("broken_bonds")
+    except (OSError, json.JSONDecodeError):
+        s["broken_bonds"] = None
+    return s
+
+
+def predict(ensemble, run, keys=None):
+    """Per statistic: the run's value against the ensemble's 95 % prediction interval for one
+    new run."""
+    rows = []
+    for key in (keys or [k for k in ensemble["statistics"] if k in run]):
+        vals = values(ensemble["statistics"].get(key, {}))
+        x = run.get(key)
+        if x is None or not vals:
+            rows.append({"statistic": key, "verdict": "missing"})
+            continue
+        n = len(vals)
+        m = sum(vals) / n
+        row = {"statistic": key, "run": x, "n": n, "mean": m, "difference": x - m}
+        if n < 2:
+            rows.append({**row, "half_width": None, "verdict": "too few runs"})
+            continue
+        sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1))
+        hw = t975(n - 1) * sd * math.sqrt(1.0 + 1.0 / n)
+        rows.append({**row, "sd": sd, "half_width": hw,
+                     "verdict": "outside" if abs(x - m) > hw else "inside"})
+    return rows
+
+
+def main_run(args):
+    pe, e = load(args.ensembles[0])
+    keys = args.only.split(",") if args.only else None
+    rows = predict(e, run_statistics(args.run), keys)
+    print(f"ensemble: {pe} ({e.get('completed_runs')} runs)  run: {args.run}")
+    print("| statistic | run | ensemble mean (n) | 95 % prediction interval for one run | "
+          "run - mean | verdict |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        if "run" not in r:
+            print(f"| {r['statistic']} | | | | | {r['verdict']} |")
+            continue
+        hw = r["half_width"]
+        band = "-" if hw is None else f"{r['mean'] - hw:.4g} to {r['mean'] + hw:.4g}"
+        print(f"| {r['statistic']} | {r['run']:.4g} | {r['mean']:.4g} ({r['n']}) | {band} | "
+              f"{r['difference']:+.4g} | {r['verdict']} |")
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(
+            {"ensemble": str(pe), "run": str(args.run), "rows": rows}, indent=2) + "\n")
+    if keys:
+        bad = [r["statistic"] for r in rows if r["verdict"] != "inside"]
+        print("PASS" if not bad else f"FAIL: {', '.join(bad)}")
+        return 1 if bad else 0
+    return 0
+
+
 def mean_interval(vals):
     """Mean and the half-width of its 95 % Student-t interval (None for one value)."""
     n = len(vals)
@@ -212,8 +290,14 @@ def main():
                     help="any number of ensembles, each compared with the one before")
     ap.add_argument("--labels", help="with --chain: comma-separated names of the ensembles")
     ap.add_argument("--only", help="comma-separated statistics that must agree (exit 1 if not)")
+    ap.add_argument("--run", metavar="RUN_FOLDER",
+                    help="one run against the ensemble's 95 %% prediction interval for one run")
     ap.add_argument("--out")
     args = ap.parse_args()
+    if args.run:
+        if args.chain or args.labels or len(args.ensembles) != 1:
+            ap.error("--run takes one ensemble (and no --chain or --labels)")
+        return main_run(args)
     if args.chain:
         if len(args.ensembles) < 2:
             ap.error("--chain needs two or more ensembles")

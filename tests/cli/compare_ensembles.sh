@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tools/compare_ensembles.py: the Welch interval of a difference of means against the closed
-# form, the verdicts, and --only's exit code.
+# form, the verdicts, --only's exit code, and one run against a prediction interval (--run).
 # usage: compare_ensembles.sh PYTHON TOOL WORKDIR
 set -u
 python=$1 tool=$2 work=$3
@@ -68,4 +68,38 @@ grep -q "1 labels for 2 ensembles" "$work/lab.err" || fail "labels message: $(ca
 mkdir -p "$work/d" && echo '{"status": "running"}' > "$work/d/ensemble.json"
 "$python" "$tool" "$work/a" "$work/d" > /dev/null 2> "$work/d.err" && fail "an unfinished ensemble was compared"
 grep -q "not finished" "$work/d.err" || fail "no message for the unfinished ensemble: $(cat "$work/d.err")"
+# --run: one run against the ensemble's 95 % prediction interval for one run; a: max 1, 2, 3
+# (n = 3, sd 1): 2 +- t_0.975(2) sqrt(1 + 1/3) = 2 +- 4.968; mean peak 10, 10, 10 (sd 0)
+run() {  # run FOLDER MAX PEAK_COUNT MEAN_PEAK
+  mkdir -p "$1"
+  echo "{\"max_force_N\": $2, \"peak_count\": $3, \"mean_peak_force_N\": $4}" > "$1/analysis.json"
+  echo '{"broken_bonds": 7}' > "$1/summary.json"
+}
+run "$work/r1" 6.5 3 10
+run "$work/r2" 7.5 3 10
+run "$work/r3" 2 0 0
+"$python" "$tool" "$work/a" --run "$work/r1" --only max_force_N,mean_peak_force_N \
+  --out "$work/r1.json" > "$work/r1.md" || fail "r1 lies inside: $(cat "$work/r1.md")"
+grep -q "^| max_force_N | 6.5 | 2 (3) | -2.968 to 6.968 | +4.5 | inside |" "$work/r1.md" ||
+  fail "run table: $(cat "$work/r1.md")"
+"$python" - "$work" <<'PY' || fail "run numbers"
+import json, math, sys
+rows = {r["statistic"]: r for r in json.load(open(sys.argv[1] + "/r1.json"))["rows"]}
+m = rows["max_force_N"]
+assert abs(m["half_width"] - 4.302653 * math.sqrt(4.0 / 3.0)) < 1e-5 and m["sd"] == 1.0, m
+p = rows["mean_peak_force_N"]
+assert p["half_width"] == 0.0 and p["verdict"] == "inside", p
+PY
+"$python" "$tool" "$work/a" --run "$work/r2" --only max_force_N > "$work/r2.md" &&
+  fail "r2 lies outside"
+grep -q "^FAIL: max_force_N" "$work/r2.md" || fail "r2: no FAIL line: $(cat "$work/r2.md")"
+# a run without a peak has no mean peak: it cannot be compared on it
+"$python" "$tool" "$work/a" --run "$work/r3" --only mean_peak_force_N > "$work/r3.md" &&
+  fail "a run without peaks was compared on its mean peak"
+grep -q "^| mean_peak_force_N | | | | | missing |" "$work/r3.md" || fail "r3: $(cat "$work/r3.md")"
+"$python" "$tool" "$work/a" --run "$work/nothing" > /dev/null 2> "$work/n.err" &&
+  fail "a folder without analysis.json was accepted"
+grep -q "no analysis of the run" "$work/n.err" || fail "no-analysis message: $(cat "$work/n.err")"
+"$python" "$tool" "$work/a" "$work/b" --run "$work/r1" > /dev/null 2>&1 &&
+  fail "--run with two ensembles was accepted"
 echo PASS
