@@ -197,6 +197,15 @@ add_output_test(cli.check_hsva_1010_paper
 add_output_test(cli.check_hsva_1010
   "fit-random-weibull5.json.*mass model solid: 29.47 kg/m\\^2"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5)
+# the water under the plate: rho_w l_c on the intact sheet, each piece its own share (or not)
+add_output_test(cli.check_plate_added_mass_per_piece
+  "rho_w l_c = 351 kg/m\\^2 of vertical added mass on the intact sheet \\(11.9 times its own\\); each piece its own, 0.424 rho_w sqrt\\(A / pi\\) per unit area for a piece of plan area A, the whole of it from A = 2.15 m\\^2"
+  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5
+  --set water.plate_added_mass=true)
+add_output_test(cli.check_plate_added_mass_whole_plate
+  "rho_w l_c = 351 kg/m\\^2 .*; every particle the whole of it, broken pieces too"
+  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5
+  --set water.plate_added_mass=true --set water.plate_added_mass_per_piece=false)
 
 # Slow validation (label "slow", not in the default suite; ctest --preset slow, after a release
 # build): the shortened HSVA test 1010 case runs end to end (about 10 minutes on two cores), and

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "commands.hpp"
 #include "icedem/generate/bonding.hpp"
@@ -86,6 +87,21 @@ std::string plate_lines(const Model& m, const Scenario& s) {
                         "# plate rigidity of the sheet: no lattice theory for {} {} "
                         "layers\n",
                         m.sheet.layers, packing_name(s.ice.packing));
+  }
+  const WaterLaw& w = m.sim->params().water;
+  if (w.plate_added_mass > 0.0 && m.characteristic_length) {
+    const double lc = *m.characteristic_length;
+    const double whole = std::pow(3.0 * std::numbers::pi / 4.0 * lc, 2) * std::numbers::pi;
+    out += fmt::format(
+        "# the water under the plate: rho_w l_c = {:.4g} kg/m^2 of vertical added "
+        "mass on the intact sheet ({:.3g} times its own)",
+        s.water.density * lc, s.water.density * lc / (mass / area));
+    out += w.plate_piece_length > 0.0
+               ? fmt::format(
+                     "; each piece its own, 0.424 rho_w sqrt(A / pi) per unit area for a "
+                     "piece of plan area A, the whole of it from A = {:.3g} m^2\n",
+                     whole)
+               : std::string("; every particle the whole of it, broken pieces too\n");
   }
   out += fmt::format(
       "# the ice it stands for (analysis.elastic_modulus {:.4g} Pa, poisson_ratio {:.3g}): "

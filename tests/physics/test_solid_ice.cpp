@@ -227,6 +227,109 @@ TEST(SolidIce, PlateAddedMassActsOnTheVerticalOnly) {
   }
 }
 
+TEST(SolidIce, APiecesShareOfThePlateAddedMassIsAHeavingDiscsUpToThePlates) {
+  WaterLaw w;
+  EXPECT_EQ(w.plate_share(0.01), 1.0);  // no piece length: every prism the plate's
+  w.plate_piece_length = 0.35;
+  // (4 / (3 pi)) sqrt(A / pi) / l_c; a piece of 15 cells of 32 mm: 8.5 %
+  const double a15 = std::sqrt(15.0 * 0.032 * 0.032 / std::numbers::pi);
+  EXPECT_NEAR(w.plate_share(15.0 * 0.032 * 0.032), 4.0 / (3.0 * std::numbers::pi) * a15 / 0.35,
+              1e-15);
+  EXPECT_NEAR(w.plate_share(15.0 * 0.032 * 0.032), 0.0845, 5e-4);
+  // the whole plate's from a = 3 pi / 4 l_c on
+  const double whole = std::numbers::pi * std::pow(0.75 * std::numbers::pi * 0.35, 2);
+  EXPECT_NEAR(w.plate_share(0.999999 * whole), 1.0, 1e-6);
+  EXPECT_EQ(w.plate_share(1.001 * whole), 1.0);
+  EXPECT_EQ(w.plate_share(100.0), 1.0);
+  // two layers: the plan area is the cells' over the layers
+  WaterLaw one = w;
+  one.plate_layers = 1.0;
+  w.plate_layers = 2.0;
+  EXPECT_NEAR(w.plate_share(2.0 * 0.01), one.plate_share(0.01), 1e-15);
+}
+
+namespace {
+// A floating square sheet of columns x rows solid-ice prisms of one layer, bonds that do not
+// break, the plate added mass C_z = l_c / draft for l_c = 0.35 m, by the piece (or not), no drag.
+std::unique_ptr<Simulation> floating_piece(int columns, int rows, bool per_piece) {
+  SimulationParams prm = floating_params(kH);
+  prm.water.drag = 0.0;
+  prm.water.rotational_drag = 0.0;
+  prm.water.plate_added_mass = 0.35 / (kRho / kRhoW * kH);
+  prm.water.plate_piece_length = per_piece ? 0.35 : 0.0;
+  auto sim = std::make_unique<Simulation>(prm);
+  const SheetInfo info = make_sheet(spec_of(Packing::square, columns, rows, 1), sim->particles);
+  bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * kH, 1.0);
+  float_sheet(sim->particles, info.first, info.count, prm.water);
+  return sim;
+}
+}  // namespace
+
+TEST(SolidIce, APieceHeavesWithItsOwnAddedMass) {
+  // A free 2 x 2 piece lifted by 0.5 mm above its draft and released heaves with
+  // omega^2 = rho_w g / (rho_i h + m_a), m_a the added mass per unit area: rho_w l_c share with
+  // share = (4 / (3 pi)) sqrt(A / pi) / l_c, A = 4 D^2 (0.0436: 15.3 kg/m^2 against the ice's
+  // 29.5), or the whole plate's rho_w l_c without the piece (351 kg/m^2). The period is taken
+  // between the first and the fourth upward crossing of the draft; the added mass varies with
+  // the immersion by +-1.7 % over the swing, evenly about the draft, so that the period moves by
+  // its square only: the tolerance is 0.1 %.
+  for (bool per_piece : {true, false}) {
+    SCOPED_TRACE(per_piece ? "each piece its own" : "the whole plate's");
+    auto sim = floating_piece(2, 2, per_piece);
+    for (auto& x : sim->particles.x) x.z += 0.0005;
+    sim->set_dt(2e-5);
+    sim->prepare();
+    const double area = 4.0 * kH * kH;
+    const double share =
+        per_piece ? 4.0 / (3.0 * std::numbers::pi) * std::sqrt(area / std::numbers::pi) / 0.35
+                  : 1.0;
+    for (double s : sim->plate_shares()) EXPECT_NEAR(s, share, 1e-12);
+    EXPECT_EQ(sim->plate_shares().empty(), !per_piece);
+    const double ma = kRhoW * 0.35 * share;
+    const double period = 2.0 * std::numbers::pi * std::sqrt((kRho * kH + ma) / (kRhoW * kG));
+    const double z_eq = 0.5 * kH - kRho / kRhoW * kH;
+    std::vector<double> up;
+    double before = sim->particles.x[0].z - z_eq;
+    while (up.size() < 4 && sim->time() < 6.0 * period) {
+      sim->step();
+      const double now = sim->particles.x[0].z - z_eq;
+      if (before < 0.0 && now >= 0.0) up.push_back(sim->time() - sim->dt() * now / (now - before));
+      before = now;
+    }
+    ASSERT_EQ(up.size(), 4U);
+    const double measured = (up[3] - up[0]) / 3.0;
+    std::printf("heave period %.5g s, theory %.5g s (%.3g %%)\n", measured, period,
+                100.0 * (measured / period - 1.0));
+    EXPECT_NEAR(measured / period, 1.0, 1e-3);
+  }
+}
+
+TEST(SolidIce, ThePiecesAreRecountedWhenABondBreaks) {
+  // a 4 x 1 strip, one piece, whose middle bond is weak and pulled apart: after the step in which
+  // it breaks, two pieces of two cells each, each with its share
+  auto sim = floating_piece(4, 1, true);
+  auto& bs = sim->bonds;
+  ASSERT_EQ(bs.size(), 3U);
+  std::size_t middle = 0;
+  for (std::size_t b = 0; b < bs.size(); ++b) {
+    if (std::min(bs.i[b], bs.j[b]) == 1 && std::max(bs.i[b], bs.j[b]) == 2) middle = b;
+  }
+  bs.strength[middle] = 1e-9;
+  for (std::uint32_t p = 0; p < 4; ++p) sim->particles.v[p].x = p < 2 ? -0.01 : 0.01;
+  sim->set_dt(1e-5);
+  sim->prepare();
+  const double cell = kH * kH;
+  const auto share = [](double area) {
+    return 4.0 / (3.0 * std::numbers::pi) * std::sqrt(area / std::numbers::pi) / 0.35;
+  };
+  ASSERT_TRUE(sim->breaks.empty());
+  for (double s : sim->plate_shares()) EXPECT_NEAR(s, share(4.0 * cell), 1e-12);
+  for (int k = 0; k < 100 && sim->breaks.empty(); ++k) sim->step();
+  ASSERT_EQ(sim->breaks.size(), 1U);
+  EXPECT_EQ(sim->breaks[0].bond, middle);
+  for (double s : sim->plate_shares()) EXPECT_NEAR(s, share(2.0 * cell), 1e-12);
+}
+
 namespace {
 // A small solid-ice sheet of one 32 mm layer with the plate added mass on; `ice` adds keys to
 // [ice].
@@ -245,6 +348,17 @@ TEST(SolidIce, ScenarioSetsThePlateAddedMassFromTheCharacteristicLength) {
               *m.characteristic_length / (920.0 / 1000.0 * 0.032), 1e-12);
   EXPECT_NEAR(*m.plate_rigidity, 0.25 * 2.5e6 * 0.016 * 0.016, 1e-9);  // k_b of one layer
   EXPECT_DOUBLE_EQ(m.sim->params().water.prism_height, 0.032);
+  // each piece its own by default: the piece length is l_c, one layer
+  EXPECT_EQ(m.sim->params().water.plate_piece_length, *m.characteristic_length);
+  EXPECT_EQ(m.sim->params().water.plate_layers, 1.0);
+  const std::string whole =
+      plate_scenario(0.3, 0.2) + "[water]\nplate_added_mass_per_piece = false\n";
+  EXPECT_THROW((void)parse_scenario(whole, "plate.toml"), InputError);  // [water] twice
+  const Model w =
+      build_model(parse_scenario(plate_scenario(0.3, 0.2), "plate.toml",
+                                 {parse_override("water.plate_added_mass_per_piece=false")}));
+  EXPECT_EQ(w.sim->params().water.plate_piece_length, 0.0);
+  EXPECT_EQ(w.sim->params().water.plate_added_mass, m.sim->params().water.plate_added_mass);
   // solid ice: the areal mass rho_i h
   double mass = 0.0;
   for (double pm : m.sim->particles.m) mass += pm;

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -30,6 +31,8 @@ struct SceneOptions {
   double dispersion = 0.0;  // size dispersion: neighbours overlap, their bonds carry offsets
   int threads = 0;
   std::string cone_name = "cone";
+  // the solid mass model with the plate added mass, each piece its own (l_c = 0.35 m)
+  bool plate_pieces = false;
 };
 
 // A floating bonded sheet (192 particles) with roller edges, pushed by an upward-breaking cone at
@@ -42,6 +45,11 @@ std::unique_ptr<Simulation> pushed_sheet(const SceneOptions& o = {}) {
   prm.bond = {2.5e6, 2.5e5, o.strength, o.strength, 0.2};
   prm.water_enabled = true;
   prm.threads = o.threads;
+  if (o.plate_pieces) {
+    prm.water.prism_height = kD;
+    prm.water.plate_added_mass = 0.35 / (0.92 * kD);
+    prm.water.plate_piece_length = 0.35;
+  }
   auto sim = std::make_unique<Simulation>(prm);
   SheetSpec s;
   s.length = o.columns * kD;
@@ -49,6 +57,7 @@ std::unique_ptr<Simulation> pushed_sheet(const SceneOptions& o = {}) {
   s.thickness = kD;
   s.diameter = kD;
   s.size_dispersion = o.dispersion;
+  if (o.plate_pieces) s.mass_model = MassModel::solid;
   s.origin = {0.0, -0.5 * (o.rows - 1) * kD, 0.0};
   const SheetInfo info = make_sheet(s, sim->particles);
   bond_touching_pairs(sim->particles, sim->bonds, 1e-6 * kD);
@@ -248,6 +257,20 @@ TEST_F(Checkpoint, ResumeWithBondContactOffsetsIsBitIdentical) {
   std::size_t with_offset = 0;
   for (double off : probe->bonds.contact_offset) with_offset += off > 0.0 ? 1 : 0;
   EXPECT_GT(with_offset, probe->bonds.size() / 4);
+  expect_resume_identity(o, o, 600, 1200, true);
+}
+
+TEST_F(Checkpoint, ResumeWithThePlateAddedMassOfEachPieceIsBitIdentical) {
+  // each piece's share of the plate added mass follows from the bonds: the resumed run (also in a
+  // simulation used before, whose pieces are others) must count the checkpoint's pieces
+  SceneOptions o;
+  o.plate_pieces = true;
+  auto probe = pushed_sheet(o);
+  run_to(*probe, 3000);
+  ASSERT_FALSE(probe->breaks.empty());
+  const auto& shares = probe->plate_shares();
+  ASSERT_EQ(shares.size(), probe->particles.size());
+  EXPECT_LT(*std::min_element(shares.begin(), shares.end()), 0.2);  // pieces broke off
   expect_resume_identity(o, o, 600, 1200, true);
 }
 

@@ -95,6 +95,7 @@ drag = 0.5
 rotational_drag = 0.02
 added_mass = 0.5
 plate_added_mass = true
+plate_added_mass_per_piece = false
 current = [0.1, 0.0, 0.0]
 [structure.cone]
 kind = "cone"

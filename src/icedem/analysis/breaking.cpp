@@ -3,36 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <numeric>
 
 #include "icedem/analysis/peaks.hpp"
 #include "icedem/io/input_error.hpp"
+#include "icedem/math/union_find.hpp"
 
 namespace icedem {
-
-namespace {
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  std::vector<std::size_t> size;
-  explicit UnionFind(std::size_t n) : parent(n), size(n, 1) {
-    std::iota(parent.begin(), parent.end(), 0u);
-  }
-  std::uint32_t find(std::uint32_t a) {
-    while (parent[a] != a) {
-      parent[a] = parent[parent[a]];
-      a = parent[a];
-    }
-    return a;
-  }
-  void join(std::uint32_t a, std::uint32_t b) {  // roots
-    if (size[a] < size[b]) std::swap(a, b);
-    parent[b] = a;
-    size[a] += size[b];
-  }
-};
-
-}  // namespace
 
 BreakingLengths breaking_lengths(std::size_t particles, const std::vector<std::uint32_t>& bond_i,
                                  const std::vector<std::uint32_t>& bond_j,

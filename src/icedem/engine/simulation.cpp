@@ -16,6 +16,7 @@
 #include "icedem/core/parallel.hpp"
 #include "icedem/engine/timestep.hpp"
 #include "icedem/math/fnv.hpp"
+#include "icedem/math/union_find.hpp"
 
 namespace icedem {
 
@@ -93,6 +94,7 @@ void Simulation::prepare() {
   in_contact_as_i_.assign(n, 0);
   in_contact_as_j_.assign(n, 0);
   use_threads();
+  update_plate_shares();
   if (dt_ <= 0.0) dt_ = auto_time_step(*this).dt;
   compute_loads(0.0);  // loads at the initial state, with no increment of the stored springs
   prepared_ = true;
@@ -453,6 +455,17 @@ void Simulation::kick() {
 }
 
 void Simulation::apply_water_loads() {
+  // two instances, so that the loop without the pieces' shares is the one it was before them
+  // (bit for bit: the compiler's fused multiply-adds follow the expressions' shape)
+  if (plate_share_.empty()) {
+    water_loads<false>();
+  } else {
+    water_loads<true>();
+  }
+}
+
+template <bool kShares>
+void Simulation::water_loads() {
   ParticleStore& ps = particles;
   const std::size_t n = ps.size();
   const WaterLaw water = params_.water;
@@ -476,7 +489,15 @@ void Simulation::apply_water_loads() {
         const Batch m = Batch::load_unaligned(&ps.m[p0]);
         const BVec weight = m * splat<Batch>(g);
         const Batch ma = water.added_mass * water.density * l.volume;
-        const Batch mz = ma + water.plate_added_mass * water.density * l.volume;
+        // the whole plate's on every prism, or each piece's share of it
+        // vertical only: the whole plate's on every prism, or each piece's share of it
+        Batch mz;
+        if constexpr (kShares) {
+          mz = ma + water.plate_added_mass * Batch::load_unaligned(&plate_share_[p0]) *
+                        water.density * l.volume;
+        } else {
+          mz = ma + water.plate_added_mass * water.density * l.volume;
+        }
         const BVec total = f + weight;
         const Batch horizontal = m / (m + ma), vertical = m / (m + mz);
         const BVec shared =
@@ -501,7 +522,12 @@ void Simulation::apply_water_loads() {
       const Vec3 weight = m * g;
       if (prism) {
         const double ma = water.added_mass * water.density * l.volume;
-        const double mz = ma + water.plate_added_mass * water.density * l.volume;  // vertical only
+        double mz;  // vertical only: the whole plate's, or each piece's share of it
+        if constexpr (kShares) {
+          mz = ma + water.plate_added_mass * plate_share_[p] * water.density * l.volume;
+        } else {
+          mz = ma + water.plate_added_mass * water.density * l.volume;
+        }
         if (mz <= 0.0) continue;
         const Vec3 total = ps.f[p] + weight;
         const double horizontal = m / (m + ma), vertical = m / (m + mz);
@@ -666,7 +692,26 @@ void Simulation::compute_bond_loads(double dt) {
     }
     std::sort(breaks.begin() + static_cast<std::ptrdiff_t>(first), breaks.end(),
               [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
+    update_plate_shares();  // before this step's water loads
   }
+}
+
+void Simulation::update_plate_shares() {
+  const std::size_t n = particles.size();
+  const WaterLaw& water = params_.water;
+  plate_share_.clear();
+  if (!(water.plate_added_mass > 0.0 && water.plate_piece_length > 0.0)) return;
+  plate_share_.assign(n, 1.0);
+  // the pieces: one sequential pass over the intact bonds (the same for any thread count)
+  UnionFind pieces(n);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.state[b] == BondState::intact) pieces.unite(bonds.i[b], bonds.j[b]);
+  }
+  std::vector<double> cells(n, 0.0);  // each root's cell area
+  for (std::size_t p = 0; p < n; ++p)
+    cells[pieces.find(static_cast<std::uint32_t>(p))] += particles.cell_area[p];
+  for (std::size_t p = 0; p < n; ++p)
+    plate_share_[p] = water.plate_share(cells[pieces.find(static_cast<std::uint32_t>(p))]);
 }
 
 void Simulation::compute_contact_loads(double dt) {
@@ -889,7 +934,7 @@ MemoryUse Simulation::memory_use() const {
   m.neighbors = neighbors.memory_bytes();
   for (const Structure& s : structures) m.structures += held_bytes(s.slots);
   m.other = held_bytes(breaks, applied_force, applied_torque, block_sums_, in_contact_as_i_,
-                       in_contact_as_j_, pair_offset_) +
+                       in_contact_as_j_, pair_offset_, plate_share_) +
             held_bytes(thread_breaks_);
   for (const auto& tb : thread_breaks_) m.other += held_bytes(tb);
   return m;

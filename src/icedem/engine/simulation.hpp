@@ -127,6 +127,11 @@ class Simulation {
   [[nodiscard]] double drift_displacement2() const { return moved2_; }
   // FNV-1a hash of positions and velocities (bit patterns), for determinism checks.
   [[nodiscard]] std::uint64_t state_hash() const;
+  // Each particle's share of the plate added mass (WaterLaw::plate_share of its piece, the
+  // particles joined to it by intact bonds) when the plate added mass is on with
+  // WaterLaw::plate_piece_length (otherwise empty: every particle's share is 1). Set by prepare()
+  // and after every step in which a bond breaks.
+  [[nodiscard]] const std::vector<double>& plate_shares() const { return plate_share_; }
 
  private:
   friend struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state
@@ -141,11 +146,15 @@ class Simulation {
   void gather_pair_loads();
   void compute_structure_loads(double dt_increment);
   void apply_water_loads();
+  template <bool kShares>  // with each piece's share of the plate added mass
+  void water_loads();
   void kick();
   [[noreturn]] void report_non_finite() const;
   // Fills pair_offset_ from the bonds' contact offsets and their pairs (after a neighbour build
   // or a checkpoint's restore).
   void assign_pair_offsets();
+  // Recounts the pieces and sets plate_share_ (after prepare, a break or a checkpoint's restore).
+  void update_plate_shares();
 
   SimulationParams params_;
   double time_ = 0.0;
@@ -166,6 +175,7 @@ class Simulation {
   // broken bond's pair keeps its offset as a plain contact
   bool contact_offsets_ = false;
   std::vector<double> pair_offset_;
+  std::vector<double> plate_share_;  // plate_shares()
 };
 
 // Number of particles summed together before block sums are added in order: sums over particles

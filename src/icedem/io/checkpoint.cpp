@@ -45,7 +45,10 @@ struct CheckpointAccess {
   static auto& thread_breaks(S& s) {
     return s.thread_breaks_;
   }
-  static void restored(Simulation& s) { s.assign_pair_offsets(); }
+  static void restored(Simulation& s) {
+    s.assign_pair_offsets();
+    s.update_plate_shares();  // the pieces of the restored bonds
+  }
   template <class N>
   static auto& skin(N& nl) {
     return nl.skin_;
@@ -104,6 +107,8 @@ ParamPrints fingerprint(const SimulationParams& p) {
     p.water.rotational_drag, p.water.current, p.water.added_mass);
   // the solid mass model (left out for spheres: their fingerprint is unchanged)
   if (p.water.prism_height > 0.0) w(p.water.prism_height, p.water.plate_added_mass);
+  // each piece its own plate added mass (left out without it: earlier fingerprints unchanged)
+  if (p.water.plate_piece_length > 0.0) w(p.water.plate_piece_length, p.water.plate_layers);
   s(p.skin);
   out.h[0] = g.h, out.h[1] = c.h, out.h[2] = b.h, out.h[3] = w.h, out.h[4] = s.h;
   return out;

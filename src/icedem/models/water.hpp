@@ -40,6 +40,22 @@ struct WaterLaw {
   // (the plate added mass rho_w L / (2 pi) per unit area, shared by the prisms in proportion to
   // their submerged volume); applied by the Simulation [-]
   double plate_added_mass = 0.0;
+  // Each piece its own (water.plate_added_mass_per_piece): l_c [m], the plate's characteristic
+  // length. The prisms of a piece (particles joined by intact bonds; the Simulation finds them) of
+  // plan area A carry plate_share(A) of C_z. 0: every prism carries the whole plate's.
+  double plate_piece_length = 0.0;
+  // the sheet's layers: a piece's plan area is its cells' area over this [-]
+  double plate_layers = 1.0;
+
+  // The share of C_z of a piece whose cells have the area `cells` [m^2]: the half-space added
+  // mass of a heaving disc of the piece's plan area A, (4 / (3 pi)) rho_w a per unit area with
+  // a = sqrt(A / pi), up to the plate's rho_w l_c: min(1, (4 / (3 pi)) a / l_c). 1 without a
+  // piece length.
+  [[nodiscard]] double plate_share(double cells) const {
+    if (!(plate_piece_length > 0.0)) return 1.0;
+    const double a = std::sqrt(cells / plate_layers / std::numbers::pi);
+    return std::min(1.0, 4.0 / (3.0 * std::numbers::pi) * a / plate_piece_length);
+  }
 
   // Volume of the cap of a sphere of radius r immersed to depth d in [0, 2r]: pi d^2 (3r - d) / 3.
   static double cap_volume(double r, double d) {

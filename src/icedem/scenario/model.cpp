@@ -192,6 +192,10 @@ Model build_model(const Scenario& s, int threads) {
     // proportion to their submerged volume, which totals the draft rho_i / rho_w x layers x D
     const double draft = s.ice.density / s.water.density * layers * s.ice.particle_diameter;
     prm.water.plate_added_mass = *lc / draft;
+    if (s.water.plate_added_mass_per_piece) {
+      prm.water.plate_piece_length = *lc;
+      prm.water.plate_layers = layers;
+    }
   }
 
   Model m;

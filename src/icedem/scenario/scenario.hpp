@@ -102,7 +102,8 @@ struct WaterScenario {
   double rotational_drag{};  // [-]
   double added_mass{};       // added-mass coefficient Ca [-]
   bool plate_added_mass{};   // the water under the plate adds vertical mass (solid model only)
-  Vec3 current;              // [m/s]
+  bool plate_added_mass_per_piece{};  // each piece its own share of it, by its plan area
+  Vec3 current;                       // [m/s]
 };
 
 enum class StructureKind : std::uint8_t { cone, cylinder, plane, mesh };

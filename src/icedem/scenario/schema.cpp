@@ -381,6 +381,15 @@ std::vector<Key> sheet_keys() {
        .to = in(&Scenario::water, &WaterScenario::plate_added_mass),
        .read_by = sheet_runs,
        .write = Key::unless_default},
+      {.name = "water.plate_added_mass_per_piece",
+       .def = constant(true),
+       .doc = "with `water.plate_added_mass`: each piece of the sheet (the particles joined by "
+              "intact bonds) of plan area A carries the share min(1, (4 / (3 pi)) sqrt(A / pi) "
+              "/ l_c) of it, the half-space added mass of a heaving disc of its area up to the "
+              "plate's; `false`: every particle the whole plate's (docs/models.md)",
+       .to = in(&Scenario::water, &WaterScenario::plate_added_mass_per_piece),
+       .read_by = sheet_runs,
+       .write = Key::unless_default},
       {.name = "water.current",
        .dim = Dim::velocity,
        .def = constant(Vec3{}),
