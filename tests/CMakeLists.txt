@@ -199,13 +199,18 @@ add_output_test(cli.check_hsva_1010
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5)
 # the water under the plate: rho_w l_c on the intact sheet, each piece its own share (or not)
 add_output_test(cli.check_plate_added_mass_per_piece
-  "rho_w l_c = 351 kg/m\\^2 of vertical added mass on the intact sheet \\(11.9 times its own\\); each piece its own, 0.424 rho_w sqrt\\(A / pi\\) per unit area for a piece of plan area A, the whole of it from A = 2.15 m\\^2"
+  "rho_w l_c = 351 kg/m\\^2 of vertical added mass, 11.9 times the sheet's own; each piece its own, 0.424 rho_w sqrt\\(A / pi\\) per unit area for a piece of plan area A, the whole of it from A = 2.15 m\\^2"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5
   --set water.plate_added_mass=true)
 add_output_test(cli.check_plate_added_mass_whole_plate
   "rho_w l_c = 351 kg/m\\^2 .*; every particle the whole of it, broken pieces too"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5
   --set water.plate_added_mass=true --set water.plate_added_mass_per_piece=false)
+# a 1 m x 1 m sheet is smaller than that: (4 / (3 pi)) sqrt(1 m^2 / pi) / 0.351 m = 0.682
+add_output_test(cli.check_plate_added_mass_small_sheet
+  "rho_w l_c = 351 kg/m\\^2 of vertical added mass, of which the intact sheet carries 0.682, 8.13 times the sheet.s own"
+  icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=1 --set ice.width=1
+  --set water.plate_added_mass=true)
 
 # Slow validation (label "slow", not in the default suite; ctest --preset slow, after a release
 # build): the shortened HSVA test 1010 case runs end to end (about 10 minutes on two cores), and

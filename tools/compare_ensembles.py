@@ -138,16 +138,25 @@ def run_statistics(folder):
         a = json.loads((d / "analysis.json").read_text())
     except (OSError, json.JSONDecodeError) as e:
         sys.exit(f"{d}: no analysis of the run ({e}): analyse it with icedem analyze")
-    count = a.get("peak_count", 0)
-    s = {"max_force_N": a.get("max_force_N"), "peak_count": count,
-         "mean_peak_force_N": a.get("mean_peak_force_N") if count >= 1 else None,
-         "median_peak_interval_s": a.get("median_peak_interval_s") if count >= 2 else None,
-         "dominant_frequency_Hz": a.get("dominant_frequency_Hz"),
-         "median_breaking_length_m": a.get("breaking_length", {}).get("median_m")}
     try:
-        s["broken_bonds"] = json.loads((d / "summary.json").read_text()).get("broken_bonds")
-    except (OSError, json.JSONDecodeError):
-        s["broken_bonds"] = None
+        summary = json.loads((d / "summary.json").read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{d}: no summary of the run ({e})")
+    if summary.get("status") != "completed":  # as icedem ensemble, which counts completed runs
+        sys.exit(f"{d}: the run is not completed (status {summary.get('status')!r})")
+
+    def number(j, key):  # a number, or None (missing, null or not a number)
+        v = j.get(key) if isinstance(j, dict) else None
+        return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+    count = number(a, "peak_count")
+    s = {"max_force_N": number(a, "max_force_N"), "peak_count": count,
+         "mean_peak_force_N": number(a, "mean_peak_force_N") if count and count >= 1 else None,
+         "median_peak_interval_s":
+             number(a, "median_peak_interval_s") if count and count >= 2 else None,
+         "dominant_frequency_Hz": number(a, "dominant_frequency_Hz"),
+         "median_breaking_length_m": number(a.get("breaking_length"), "median_m"),
+         "broken_bonds": number(summary, "broken_bonds")}
     return s
 
 
@@ -239,7 +248,8 @@ def chain(ensembles, keys=None):
 
 
 def two_digits(x):
-    """x to two significant digits, written without an exponent (120, not 1.2e+02)."""
+    """x to two significant digits, written without an exponent (120, not 1.2e+02) from 1e-4 up
+    to 1e6 (beyond, Python's g format writes one)."""
     return f"{float(f'{x:.2g}'):g}" if abs(x) < 1e15 else f"{x:.2g}"
 
 

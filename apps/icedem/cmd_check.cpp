@@ -91,16 +91,21 @@ std::string plate_lines(const Model& m, const Scenario& s) {
   const WaterLaw& w = m.sim->params().water;
   if (w.plate_added_mass > 0.0 && m.characteristic_length) {
     const double lc = *m.characteristic_length;
-    const double whole = std::pow(3.0 * std::numbers::pi / 4.0 * lc, 2) * std::numbers::pi;
+    double cells = 0.0;  // the intact sheet is one piece
+    for (std::uint32_t p = m.sheet.first; p < m.sheet.first + m.sheet.count; ++p)
+      cells += ps.cell_area[p];
+    const double share = w.plate_share(cells);
     out += fmt::format(
-        "# the water under the plate: rho_w l_c = {:.4g} kg/m^2 of vertical added "
-        "mass on the intact sheet ({:.3g} times its own)",
-        s.water.density * lc, s.water.density * lc / (mass / area));
+        "# the water under the plate: rho_w l_c = {:.4g} kg/m^2 of vertical added mass{}, "
+        "{:.3g} times the sheet's own",
+        s.water.density * lc,
+        share < 1.0 ? fmt::format(", of which the intact sheet carries {:.3g}", share) : "",
+        share * s.water.density * lc / (mass / area));
     out += w.plate_piece_length > 0.0
                ? fmt::format(
                      "; each piece its own, 0.424 rho_w sqrt(A / pi) per unit area for a "
                      "piece of plan area A, the whole of it from A = {:.3g} m^2\n",
-                     whole)
+                     w.plate_whole_area())
                : std::string("; every particle the whole of it, broken pieces too\n");
   }
   out += fmt::format(

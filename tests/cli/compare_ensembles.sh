@@ -73,7 +73,7 @@ grep -q "not finished" "$work/d.err" || fail "no message for the unfinished ense
 run() {  # run FOLDER MAX PEAK_COUNT MEAN_PEAK
   mkdir -p "$1"
   echo "{\"max_force_N\": $2, \"peak_count\": $3, \"mean_peak_force_N\": $4}" > "$1/analysis.json"
-  echo '{"broken_bonds": 7}' > "$1/summary.json"
+  echo '{"status": "completed", "broken_bonds": 7}' > "$1/summary.json"
 }
 run "$work/r1" 6.5 3 10
 run "$work/r2" 7.5 3 10
@@ -102,4 +102,10 @@ grep -q "^| mean_peak_force_N | | | | | missing |" "$work/r3.md" || fail "r3: $(
 grep -q "no analysis of the run" "$work/n.err" || fail "no-analysis message: $(cat "$work/n.err")"
 "$python" "$tool" "$work/a" "$work/b" --run "$work/r1" > /dev/null 2>&1 &&
   fail "--run with two ensembles was accepted"
+# a run that did not complete is not compared (icedem ensemble counts completed runs only)
+run "$work/r4" 2 3 10
+echo '{"status": "stopped", "broken_bonds": 7}' > "$work/r4/summary.json"
+"$python" "$tool" "$work/a" --run "$work/r4" > /dev/null 2> "$work/r4.err" &&
+  fail "a stopped run was compared"
+grep -q "not completed (status 'stopped')" "$work/r4.err" || fail "r4: $(cat "$work/r4.err")"
 echo PASS

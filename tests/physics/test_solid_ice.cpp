@@ -266,41 +266,46 @@ std::unique_ptr<Simulation> floating_piece(int columns, int rows, bool per_piece
 }  // namespace
 
 TEST(SolidIce, APieceHeavesWithItsOwnAddedMass) {
-  // A free 2 x 2 piece lifted by 0.5 mm above its draft and released heaves with
+  // A free piece of n x n prisms lifted by 0.5 mm above its draft and released heaves with
   // omega^2 = rho_w g / (rho_i h + m_a), m_a the added mass per unit area: rho_w l_c share with
-  // share = (4 / (3 pi)) sqrt(A / pi) / l_c, A = 4 D^2 (0.0436: 15.3 kg/m^2 against the ice's
-  // 29.5), or the whole plate's rho_w l_c without the piece (351 kg/m^2). The period is taken
-  // between the first and the fourth upward crossing of the draft; the added mass varies with
-  // the immersion by +-1.7 % over the swing, evenly about the draft, so that the period moves by
-  // its square only: the tolerance is 0.1 %.
-  for (bool per_piece : {true, false}) {
-    SCOPED_TRACE(per_piece ? "each piece its own" : "the whole plate's");
-    auto sim = floating_piece(2, 2, per_piece);
-    for (auto& x : sim->particles.x) x.z += 0.0005;
-    sim->set_dt(2e-5);
-    sim->prepare();
-    const double area = 4.0 * kH * kH;
-    const double share =
-        per_piece ? 4.0 / (3.0 * std::numbers::pi) * std::sqrt(area / std::numbers::pi) / 0.35
-                  : 1.0;
-    for (double s : sim->plate_shares()) EXPECT_NEAR(s, share, 1e-12);
-    EXPECT_EQ(sim->plate_shares().empty(), !per_piece);
-    const double ma = kRhoW * 0.35 * share;
-    const double period = 2.0 * std::numbers::pi * std::sqrt((kRho * kH + ma) / (kRhoW * kG));
-    const double z_eq = 0.5 * kH - kRho / kRhoW * kH;
-    std::vector<double> up;
-    double before = sim->particles.x[0].z - z_eq;
-    while (up.size() < 4 && sim->time() < 6.0 * period) {
-      sim->step();
-      const double now = sim->particles.x[0].z - z_eq;
-      if (before < 0.0 && now >= 0.0) up.push_back(sim->time() - sim->dt() * now / (now - before));
-      before = now;
+  // share = (4 / (3 pi)) sqrt(A / pi) / l_c, A = n^2 D^2 (2 x 2: 0.0438, 15.3 kg/m^2 against
+  // the ice's 29.5), or the whole plate's rho_w l_c without the piece (351 kg/m^2). 2 x 2 takes
+  // the particle loop, 4 x 4 the blocks of eight where the build has them. The period is taken
+  // between the first and the fourth upward crossing of the draft; the added mass varies with the
+  // immersion by +-1.7 % over the swing, evenly about the draft, so that the period moves by its
+  // square only: the tolerance is 0.1 %.
+  for (int n : {2, 4}) {
+    for (bool per_piece : {true, false}) {
+      SCOPED_TRACE(::testing::Message() << n << " x " << n << ", "
+                                        << (per_piece ? "each piece its own" : "the plate's"));
+      auto sim = floating_piece(n, n, per_piece);
+      for (auto& x : sim->particles.x) x.z += 0.0005;
+      sim->set_dt(2e-5);
+      sim->prepare();
+      const double area = n * n * kH * kH;
+      const double share =
+          per_piece ? 4.0 / (3.0 * std::numbers::pi) * std::sqrt(area / std::numbers::pi) / 0.35
+                    : 1.0;
+      for (double s : sim->plate_shares()) EXPECT_NEAR(s, share, 1e-12);
+      EXPECT_EQ(sim->plate_shares().empty(), !per_piece);
+      const double ma = kRhoW * 0.35 * share;
+      const double period = 2.0 * std::numbers::pi * std::sqrt((kRho * kH + ma) / (kRhoW * kG));
+      const double z_eq = 0.5 * kH - kRho / kRhoW * kH;
+      std::vector<double> up;
+      double before = sim->particles.x[0].z - z_eq;
+      while (up.size() < 4 && sim->time() < 6.0 * period) {
+        sim->step();
+        const double now = sim->particles.x[0].z - z_eq;
+        if (before < 0.0 && now >= 0.0)
+          up.push_back(sim->time() - sim->dt() * now / (now - before));
+        before = now;
+      }
+      ASSERT_EQ(up.size(), 4U);
+      const double measured = (up[3] - up[0]) / 3.0;
+      std::printf("%d x %d: heave period %.5g s, theory %.5g s (%.3g %%)\n", n, n, measured, period,
+                  100.0 * (measured / period - 1.0));
+      EXPECT_NEAR(measured / period, 1.0, 1e-3);
     }
-    ASSERT_EQ(up.size(), 4U);
-    const double measured = (up[3] - up[0]) / 3.0;
-    std::printf("heave period %.5g s, theory %.5g s (%.3g %%)\n", measured, period,
-                100.0 * (measured / period - 1.0));
-    EXPECT_NEAR(measured / period, 1.0, 1e-3);
   }
 }
 
@@ -351,14 +356,27 @@ TEST(SolidIce, ScenarioSetsThePlateAddedMassFromTheCharacteristicLength) {
   // each piece its own by default: the piece length is l_c, one layer
   EXPECT_EQ(m.sim->params().water.plate_piece_length, *m.characteristic_length);
   EXPECT_EQ(m.sim->params().water.plate_layers, 1.0);
-  const std::string whole =
-      plate_scenario(0.3, 0.2) + "[water]\nplate_added_mass_per_piece = false\n";
-  EXPECT_THROW((void)parse_scenario(whole, "plate.toml"), InputError);  // [water] twice
   const Model w =
       build_model(parse_scenario(plate_scenario(0.3, 0.2), "plate.toml",
                                  {parse_override("water.plate_added_mass_per_piece=false")}));
   EXPECT_EQ(w.sim->params().water.plate_piece_length, 0.0);
   EXPECT_EQ(w.sim->params().water.plate_added_mass, m.sim->params().water.plate_added_mass);
+  // two random layers of D = h/2 (their rigidity is measured at s = 0.2): the piece's plan area
+  // is its cells' over 2
+  const Model two = build_model(
+      parse_scenario(plate_scenario(0.4, 0.3, "packing = \"random\"\nsize_dispersion = 0.2\n"),
+                     "plate.toml", {parse_override("ice.particle_diameter=0.016")}));
+  EXPECT_EQ(two.sheet.layers, 2);
+  EXPECT_EQ(two.sim->params().water.plate_layers, 2.0);
+  ASSERT_TRUE(two.characteristic_length.has_value());
+  EXPECT_EQ(two.sim->params().water.plate_piece_length, *two.characteristic_length);
+  double cells = 0.0;
+  for (double c : two.sim->particles.cell_area) cells += c;
+  EXPECT_NEAR(cells / 2.0, 0.4 * 0.3, 1e-9);  // each layer tiles the sheet
+  two.sim->prepare();
+  ASSERT_EQ(two.sim->plate_shares().size(), two.sim->particles.size());
+  for (double s : two.sim->plate_shares())
+    EXPECT_NEAR(s, two.sim->params().water.plate_share(cells), 1e-12);
   // solid ice: the areal mass rho_i h
   double mass = 0.0;
   for (double pm : m.sim->particles.m) mass += pm;

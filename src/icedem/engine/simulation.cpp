@@ -489,7 +489,6 @@ void Simulation::water_loads() {
         const Batch m = Batch::load_unaligned(&ps.m[p0]);
         const BVec weight = m * splat<Batch>(g);
         const Batch ma = water.added_mass * water.density * l.volume;
-        // the whole plate's on every prism, or each piece's share of it
         // vertical only: the whole plate's on every prism, or each piece's share of it
         Batch mz;
         if constexpr (kShares) {

@@ -129,8 +129,9 @@ class Simulation {
   [[nodiscard]] std::uint64_t state_hash() const;
   // Each particle's share of the plate added mass (WaterLaw::plate_share of its piece, the
   // particles joined to it by intact bonds) when the plate added mass is on with
-  // WaterLaw::plate_piece_length (otherwise empty: every particle's share is 1). Set by prepare()
-  // and after every step in which a bond breaks.
+  // WaterLaw::plate_piece_length (otherwise empty: every particle's share is 1). Set by prepare(),
+  // after every step in which a bond breaks (before that step's water loads) and when a
+  // checkpoint is restored.
   [[nodiscard]] const std::vector<double>& plate_shares() const { return plate_share_; }
 
  private:

@@ -1,6 +1,7 @@
 // Portable uniform numbers from a 64-bit Mersenne Twister: the standard library's distributions
-// differ between implementations, so every draw of icedem goes through these, and a seed gives
-// the same sheet, bonds and structure shift with any compiler.
+// differ between implementations, so the generators' draws (the sheet, the bench sheet's
+// velocities, the structure's shift) go through these, and a seed gives the same with any
+// compiler. (The bond strengths draw from a hash of the bond instead: models/strength_scatter.)
 #pragma once
 
 #include <random>

@@ -56,6 +56,11 @@ struct WaterLaw {
     const double a = std::sqrt(cells / plate_layers / std::numbers::pi);
     return std::min(1.0, 4.0 / (3.0 * std::numbers::pi) * a / plate_piece_length);
   }
+  // The plan area from which a piece carries the whole plate's: a = 3 pi / 4 l_c [m^2].
+  [[nodiscard]] double plate_whole_area() const {
+    const double a = 0.75 * std::numbers::pi * plate_piece_length;
+    return std::numbers::pi * a * a;
+  }
 
   // Volume of the cap of a sphere of radius r immersed to depth d in [0, 2r]: pi d^2 (3r - d) / 3.
   static double cap_volume(double r, double d) {
