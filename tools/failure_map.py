@@ -9,8 +9,10 @@ values), from analysis.start_time on (where the analysed record and its peaks st
   first rows), near (2 D to l_c / 2), at plate-bending range (l_c / 2 to 1.5 l_c) and beyond;
   and by height: in the sheet's plane, ridden up (the break point above z = D / 2), pushed down
   (below -1.5 D);
-- breaking events (those with a breaking length): their count, median piece size and the
-  fraction of long ones (breaking length at least l_c / 2);
+- breaking events (those with a breaking length): their count, median piece size (in particles,
+  and in plan area: particles x the sheet's area per particle, from ice.length, ice.width and
+  summary.json's particle count) and the fraction of long ones (breaking length at least
+  l_c / 2);
 - the selected peaks by what ends them: the first breaking event from 20 ms before the peak to
   0.2 s after it, and the mean peak force of peaks ended by a short piece (breaking length below
   l_c / 2), a long one, or none.
@@ -18,8 +20,10 @@ l_c is the sheet's characteristic length from analysis.json (or the ice's where 
 none). A run folder must hold scenario.resolved.toml, breaks.csv and analysis.json.
 
 usage: tools/failure_map.py RUN_OR_ENSEMBLE_DIR [RUN_OR_ENSEMBLE_DIR ...] [--out FILE.json]
+                            [--diameter D]
 Prints a Markdown table per folder; writes FILE.json (default: failure-map.json in the first
-folder) with every number."""
+folder) with every number. --diameter D [m] bins the zones and heights by D instead of each run's
+particle diameter, so that sheets of different D are mapped on the same edges."""
 import argparse
 import csv
 import json
@@ -62,7 +66,7 @@ def run_folders(folder):
     return sorted(p for p in folder.glob("run-*") if (p / "analysis.json").exists())
 
 
-def analyse_run(run):
+def analyse_run(run, diameter_for_zones=None):
     sc = tomllib.loads((run / "scenario.resolved.toml").read_text())
     st = sc.get("structure", {})
     if "kind" not in st:  # [structure.NAME] tables: several structures
@@ -76,7 +80,7 @@ def analyse_run(run):
     x0 = st["position"]
     direction = st.get("direction", [1.0, 0.0, 0.0])
     speed = st.get("velocity", 0.0)
-    d = sc["ice"]["particle_diameter"]
+    d = diameter_for_zones or sc["ice"]["particle_diameter"]
     water = sc.get("water", {}).get("level", 0.0)
     start = sc.get("analysis", {}).get("start_time", 0.0)  # the peaks' record starts there too
     analysis = json.loads((run / "analysis.json").read_text())
@@ -116,6 +120,13 @@ def analyse_run(run):
     pieces = sorted(p for _, p, _ in events)
     out["median_piece_particles"] = (0.5 * (pieces[(len(pieces) - 1) // 2] +
                                             pieces[len(pieces) // 2]) if pieces else None)
+    try:  # the sheet's plan area per particle (over all its layers)
+        particles = json.loads((run / "summary.json").read_text())["particles"]
+        per_particle = sc["ice"]["length"] * sc["ice"]["width"] / particles
+    except (OSError, KeyError, ValueError, ZeroDivisionError):
+        per_particle = None
+    out["median_piece_area_m2"] = (out["median_piece_particles"] * per_particle
+                                   if pieces and per_particle else None)
     out["long_event_fraction"] = (sum(length >= 0.5 * lc for *_, length in events) / len(events)
                                   if events else None)
     peaks = [(float(p["time_s"]), float(p["force_N"])) for p in read_csv(run / "peaks.csv")]
@@ -133,12 +144,13 @@ def analyse_run(run):
     return out
 
 
-def summarize(folder):
-    runs = [analyse_run(r) for r in run_folders(folder)]
+def summarize(folder, diameter_for_zones=None):
+    runs = [analyse_run(r, diameter_for_zones) for r in run_folders(folder)]
     if not runs:
         sys.exit(f"{folder}: no finished run (a folder with analysis.json)")
     keys = ["broken_bonds", "ridden_up_fraction", "pushed_down_fraction", "events",
-            "median_piece_particles", "long_event_fraction", "peaks", "peaks_ended_short",
+            "median_piece_particles", "median_piece_area_m2", "long_event_fraction", "peaks",
+            "peaks_ended_short",
             "peaks_ended_long", "peaks_ended_none", "mean_peak_ended_short_N",
             "mean_peak_ended_long_N", "mean_peak_ended_none_N"]
     s = {k: stats([r[k] for r in runs]) for k in keys}
@@ -159,8 +171,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("folders", nargs="+")
     ap.add_argument("--out")
+    ap.add_argument("--diameter", type=float,
+                    help="bin the zones and heights by this particle diameter [m]")
     a = ap.parse_args()
-    results = [summarize(f) for f in a.folders]
+    if a.diameter is not None and not a.diameter > 0.0:
+        ap.error("--diameter must be positive")
+    results = [summarize(f, a.diameter) for f in a.folders]
     print("| statistic | " + " | ".join(f"{r['folder']} (n = {len(r['runs'])})"
                                         for r in results) + " |")
     print("|---" * (len(results) + 1) + "|")

@@ -36,6 +36,8 @@ mkdir -p "$syn"
 cat > "$syn/scenario.resolved.toml" <<'TOML'
 [ice]
 particle_diameter = 0.032
+length = 2.0
+width = 1.5
 [structure]
 kind = "cone"
 waterline_diameter = 0.6
@@ -48,6 +50,7 @@ level = 0.0
 start_time = 0.5
 TOML
 echo '{"breaking_length": {"sheet_characteristic_length_m": 0.4}}' > "$syn/analysis.json"
+echo '{"status": "completed", "particles": 3000}' > "$syn/summary.json"
 cat > "$syn/breaks.csv" <<'CSV'
 time_s,step,bond,particle_i,particle_j,mode,x_m,y_m,z_m,sigma_Pa,tau_Pa,bending_sigma_Pa
 0.1,1,0,0,1,tension,0.25,0,0,1,1,1
@@ -80,7 +83,20 @@ assert r["events"] == 2 and r["long_event_fraction"] == 0.5 and r["median_piece_
 assert (r["peaks_ended_short"], r["peaks_ended_long"], r["peaks_ended_none"]) == (1, 1, 1), r
 assert (r["mean_peak_ended_short_N"], r["mean_peak_ended_long_N"],
         r["mean_peak_ended_none_N"]) == (10, 30, 50), r
+# the median piece in plan area: 12.5 particles of 2 m x 1.5 m / 3000 particles each
+assert abs(r["median_piece_area_m2"] - 12.5 * 3.0 / 3000) < 1e-15, r["median_piece_area_m2"]
 PY
+# --diameter 0.016: the contact zone ends at 2 D = 32 mm, so the two breaks 0.05 m from the cone
+# are near, and the heights are binned at 8 mm and -24 mm (the breaks at 0.05 m and -0.06 m)
+"$python" "$tool" "$syn" --diameter 0.016 --out "$work/syn-d.json" > /dev/null || fail "--diameter"
+"$python" - "$work" <<'PY' || fail "--diameter numbers"
+import json, sys
+r = json.load(open(sys.argv[1] + "/syn-d.json"))[0]["runs"][0]
+assert r["zone_edges_m"][0] == 0.032, r["zone_edges_m"]
+assert r["broken_bond_fraction"] == [0, 4 / 6, 1 / 6, 1 / 6], r["broken_bond_fraction"]
+assert r["ridden_up_fraction"] == 1 / 6 and r["pushed_down_fraction"] == 1 / 6, r
+PY
+"$python" "$tool" "$syn" --diameter 0 > /dev/null 2>&1 && fail "--diameter 0 was accepted"
 # the table's half-widths have two digits and no exponent (120, not 1.2e+02)
 "$python" - "$tool" <<'PY' || fail "number format"
 import pathlib, sys
