@@ -88,6 +88,7 @@ add_library(icedem_core STATIC
   src/icedem/core/memory.cpp
   src/icedem/core/parallel.cpp
   src/icedem/engine/simulation.cpp
+  src/icedem/engine/water_loads.cpp
   src/icedem/engine/timestep.cpp
   src/icedem/models/damping.cpp
   src/icedem/models/strength_scatter.cpp
@@ -144,7 +145,8 @@ endif()
 # sqrt without errno lets the compiler keep square roots inline and hoist loop invariants
 target_compile_options(icedem_core PRIVATE -fno-math-errno)
 # GCC 12 takes the "undefined" source vector of its AVX-512 intrinsics for an uninitialised one
-set_source_files_properties(src/icedem/engine/simulation.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/icedem/engine/simulation.cpp src/icedem/engine/water_loads.cpp
+                            PROPERTIES COMPILE_OPTIONS
                             -Wno-maybe-uninitialized)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3

@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <fmt/format.h>
-#include <xsimd/xsimd.hpp>
 
 #include <algorithm>
 #include <array>
@@ -14,9 +13,9 @@
 #include <numbers>
 
 #include "icedem/core/parallel.hpp"
+#include "icedem/engine/batch.hpp"
 #include "icedem/engine/timestep.hpp"
 #include "icedem/math/fnv.hpp"
-#include "icedem/math/union_find.hpp"
 
 namespace icedem {
 
@@ -210,155 +209,7 @@ inline T sqrt_reduced(const T& inv_a, const T& inv_b) {
   return 1.0 / sqrt(inv_a + inv_b);
 }
 
-namespace {
-// The bond loop runs on SIMD batches of doubles, one bond per lane (xsimd; the width is the
-// build's: 8 with AVX-512, 2 with plain x86-64). Every bond is evaluated in a lane, also in the
-// last, partly filled block, so that its arithmetic does not depend on where the threads' shares
-// begin: the results are the same for any thread count.
-using Batch = xsimd::batch<double>;
-using Index = xsimd::batch<std::int64_t>;
-using BVec = BasicVec3<Batch>;
-constexpr std::size_t kLanes = Batch::size;
-static_assert(Index::size == kLanes);
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as arrays of doubles");
-
-// Loads p[idx] into the lanes. The hardware gather where there is one (xsimd 8.1's own gather
-// resolves to its element-by-element fallback for doubles).
-inline Batch gather_at(const double* p, const Index& idx) {
-#if defined(__AVX512F__)
-  if constexpr (kLanes == 8) return Batch(_mm512_i64gather_pd(idx, p, sizeof(double)));
-#elif defined(__AVX2__)
-  if constexpr (kLanes == 4) return Batch(_mm256_i64gather_pd(p, idx, sizeof(double)));
-#endif
-  return Batch::gather(p, idx);
-}
-
-// The Vec3s at the lanes' indices (idx3 holds 3 x index).
-inline BVec gather(const std::vector<Vec3>& a, const Index& idx3) {
-  const double* p = &a.data()->x;
-  return {gather_at(p, idx3), gather_at(p + 1, idx3), gather_at(p + 2, idx3)};
-}
-inline Batch gather(const std::vector<double>& a, const Index& idx) {
-  return gather_at(a.data(), idx);
-}
-// Eight consecutive records of S doubles (Vec3: S = 3, Quat: S = 4) to and from S batches, one
-// per field, by chains of two-source permutes (AVX-512 only; other builds go through the lanes one
-// by one). Field c of lane l is double S l + c of the block, in register (S l + c) / 8.
-#if defined(__AVX512F__)
-template <int S>
-struct Transpose8 {
-  using Table = std::array<std::int64_t, 8>;
-  // gather field c: step 1 takes registers 0 and 1, step k > 1 keeps the lanes so far or takes
-  // register k's
-  static constexpr Table load_step(int c, int k) {
-    Table a{};
-    for (int l = 0; l < 8; ++l) {
-      const int p = S * l + c, reg = p / 8, slot = p % 8;
-      if (k == 1)
-        a[l] = reg == 0 ? slot : (reg == 1 ? 8 + slot : 0);
-      else
-        a[l] = reg == k ? 8 + slot : l;
-    }
-    return a;
-  }
-  // build register r: step 1 takes fields 0 and 1, step k > 1 keeps the slots so far or takes
-  // field k's
-  static constexpr Table store_step(int r, int k) {
-    Table a{};
-    for (int q = 0; q < 8; ++q) {
-      const int p = 8 * r + q, l = p / S, c = p % S;
-      if (k == 1)
-        a[q] = c == 0 ? l : (c == 1 ? 8 + l : 0);
-      else
-        a[q] = c == k ? 8 + l : q;
-    }
-    return a;
-  }
-  template <class F>
-  static constexpr std::array<std::array<Table, S>, S> tables(F f) {
-    std::array<std::array<Table, S>, S> t{};
-    for (int i = 0; i < S; ++i)
-      for (int k = 1; k < S; ++k) t[i][k] = f(i, k);
-    return t;
-  }
-  static __m512i idx(const Table& a) { return _mm512_loadu_si512(a.data()); }
-
-  static std::array<Batch, S> load(const double* p) {
-    static constexpr auto steps = tables(load_step);
-    std::array<Batch, S> m;  // the block's registers
-    for (int r = 0; r < S; ++r) m[r] = Batch::load_unaligned(p + 8 * r);
-    std::array<Batch, S> out;
-    for (int c = 0; c < S; ++c) {
-      __m512d t = _mm512_permutex2var_pd(m[0], idx(steps[c][1]), m[1]);
-      for (int k = 2; k < S; ++k) t = _mm512_permutex2var_pd(t, idx(steps[c][k]), m[k]);
-      out[c] = Batch(t);
-    }
-    return out;
-  }
-  static void store(double* p, const std::array<Batch, S>& f) {
-    static constexpr auto steps = tables(store_step);
-    for (int r = 0; r < S; ++r) {
-      __m512d u = _mm512_permutex2var_pd(f[0], idx(steps[r][1]), f[1]);
-      for (int k = 2; k < S; ++k) u = _mm512_permutex2var_pd(u, idx(steps[r][k]), f[k]);
-      _mm512_storeu_pd(p + 8 * r, u);
-    }
-  }
-};
-
-inline BVec load8(const Vec3* v) {
-  const auto f = Transpose8<3>::load(&v->x);
-  return {f[0], f[1], f[2]};
-}
-inline void store8(Vec3* v, const BVec& b) { Transpose8<3>::store(&v->x, {b.x, b.y, b.z}); }
-using BQuat = BasicQuat<Batch>;
-inline BQuat load8(const Quat* q) {
-  const auto f = Transpose8<4>::load(&q->w);
-  return {f[0], f[1], f[2], f[3]};
-}
-inline void store8(Quat* q, const BQuat& b) { Transpose8<4>::store(&q->w, {b.w, b.x, b.y, b.z}); }
-#endif
-
-// A bond array's block: a plain load for a full block, else the lanes' (repeated) indices.
-inline Batch block_of(const std::vector<double>& a, std::size_t b0, bool full, const Index& idx) {
-  return full ? Batch::load_unaligned(&a[b0]) : gather_at(a.data(), idx);
-}
-inline BVec block_of(const std::vector<Vec3>& a, std::size_t b0, bool full, const Index& idx3) {
-#if defined(__AVX512F__)
-  if (full) return load8(&a[b0]);
-#endif
-  (void)b0;
-  (void)full;
-  return gather(a, idx3);
-}
-
-// A block's values lane by lane, for the per-lane work (breaks, partial blocks, contacts).
-struct LaneValues {
-  alignas(64) double v[kLanes];
-  explicit LaneValues(const Batch& b) { b.store_aligned(v); }
-  double operator[](std::size_t l) const { return v[l]; }
-};
-struct LaneVecs {
-  LaneValues x, y, z;
-  explicit LaneVecs(const BVec& b) : x(b.x), y(b.y), z(b.z) {}
-  Vec3 operator[](std::size_t l) const { return {x[l], y[l], z[l]}; }
-};
-#if defined(__AVX512F__)
-// The lanes whose degree of freedom `bit` is free (not held), from eight held masks.
-inline xsimd::batch_bool<double> free_lanes(const std::uint8_t* held, std::uint8_t bit) {
-  const __m512i h = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(held)));
-  return xsimd::batch_bool<double>(_mm512_testn_epi64_mask(h, _mm512_set1_epi64(bit)));
-}
-inline void add_masked(BVec& v, const BVec& dv, const std::uint8_t* held, std::uint8_t bx) {
-  v.x = xsimd::select(free_lanes(held, bx), v.x + dv.x, v.x);
-  v.y = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 1)), v.y + dv.y, v.y);
-  v.z = xsimd::select(free_lanes(held, static_cast<std::uint8_t>(bx << 2)), v.z + dv.z, v.z);
-}
-// fused_norm2 (math/vec3.hpp) lane by lane, with the same fused multiply-adds.
-inline Batch fused_norm2(const BVec& a) {
-  return _mm512_fmadd_pd(a.z, a.z, _mm512_fmadd_pd(a.y, a.y, _mm512_mul_pd(a.x, a.x)));
-}
-#endif
-}  // namespace
+using namespace simd;
 
 // The half kicks and the drift go eight particles at a time through SIMD batches (AVX-512 builds;
 // the same operations as the particle-by-particle loop, which takes the rest: a block with a
@@ -452,93 +303,6 @@ void Simulation::kick() {
     }
   }
   if (bad) report_non_finite();
-}
-
-void Simulation::apply_water_loads() {
-  // two instances, so that the loop without the pieces' shares is the one it was before them
-  // (bit for bit: the compiler's fused multiply-adds follow the expressions' shape)
-  if (plate_share_.empty()) {
-    water_loads<false>();
-  } else {
-    water_loads<true>();
-  }
-}
-
-template <bool kShares>
-void Simulation::water_loads() {
-  ParticleStore& ps = particles;
-  const std::size_t n = ps.size();
-  const WaterLaw water = params_.water;
-  const Vec3 g = params_.gravity;
-  const bool prisms = water.prism_height > 0.0;  // the solid-ice mass model
-  const std::size_t blocks = (n + kLanes - 1) / kLanes;
-#pragma omp parallel for schedule(static) num_threads(team_) if (n >= parallel_min_items())
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t p0 = blk * kLanes, p1 = std::min(n, p0 + kLanes);
-#if defined(__AVX512F__)
-    // eight prisms at a time: the operations of the loop below, both branches taken and chosen
-    if (prisms && p1 - p0 == kLanes) {
-      const Batch area = Batch::load_unaligned(&ps.cell_area[p0]);
-      if (xsimd::all(area > 0.0)) {
-        const Batch depth = water.prism_immersion(load8(&ps.x[p0]).z);
-        const auto dry = depth <= 0.0;
-        const BasicWaterLoad<Batch> l = water.wet_prism_load(
-            area, Batch::load_unaligned(&ps.r[p0]), depth, load8(&ps.v[p0]), load8(&ps.w[p0]), g);
-        BVec f = load8(&ps.f[p0]) + select(dry, BVec{}, l.force);
-        store8(&ps.torque[p0], load8(&ps.torque[p0]) + select(dry, BVec{}, l.moment));
-        const Batch m = Batch::load_unaligned(&ps.m[p0]);
-        const BVec weight = m * splat<Batch>(g);
-        const Batch ma = water.added_mass * water.density * l.volume;
-        // vertical only: the whole plate's on every prism, or each piece's share of it
-        Batch mz;
-        if constexpr (kShares) {
-          mz = ma + water.plate_added_mass * Batch::load_unaligned(&plate_share_[p0]) *
-                        water.density * l.volume;
-        } else {
-          mz = ma + water.plate_added_mass * water.density * l.volume;
-        }
-        const BVec total = f + weight;
-        const Batch horizontal = m / (m + ma), vertical = m / (m + mz);
-        const BVec shared =
-            BVec{total.x * horizontal, total.y * horizontal, total.z * vertical} - weight;
-        f = select((depth > 0.0) & (l.submerged > 0.0) & (mz > 0.0), shared, f);
-        store8(&ps.f[p0], f);
-        continue;
-      }
-    }
-#endif
-    for (std::size_t p = p0; p < p1; ++p) {
-      const bool prism = prisms && ps.cell_area[p] > 0.0;
-      const WaterLoad l =
-          prism ? water.prism_load(ps.cell_area[p], ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g)
-                : water.load(ps.r[p], ps.x[p].z, ps.v[p], ps.w[p], g);
-      ps.f[p] += l.force;
-      ps.torque[p] += l.moment;
-      if (l.submerged <= 0.0) continue;
-      // (m + m_a) a = F + m g, with F every load but gravity (this is the last one added);
-      // the kick computes a = f / m + g, so f becomes (F + m g) m / (m + m_a) - m g
-      const double m = ps.m[p];
-      const Vec3 weight = m * g;
-      if (prism) {
-        const double ma = water.added_mass * water.density * l.volume;
-        double mz;  // vertical only: the whole plate's, or each piece's share of it
-        if constexpr (kShares) {
-          mz = ma + water.plate_added_mass * plate_share_[p] * water.density * l.volume;
-        } else {
-          mz = ma + water.plate_added_mass * water.density * l.volume;
-        }
-        if (mz <= 0.0) continue;
-        const Vec3 total = ps.f[p] + weight;
-        const double horizontal = m / (m + ma), vertical = m / (m + mz);
-        ps.f[p] = Vec3{total.x * horizontal, total.y * horizontal, total.z * vertical} - weight;
-      } else if (water.added_mass > 0.0) {
-        const double r = ps.r[p];
-        const double ma = water.added_mass * water.density * l.submerged * 4.0 / 3.0 *
-                          std::numbers::pi * r * r * r;
-        ps.f[p] = (ps.f[p] + weight) * (m / (m + ma)) - weight;
-      }
-    }
-  }
 }
 
 int Simulation::simd_lanes() { return static_cast<int>(kLanes); }
@@ -693,24 +457,6 @@ void Simulation::compute_bond_loads(double dt) {
               [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
     update_plate_shares();  // before this step's water loads
   }
-}
-
-void Simulation::update_plate_shares() {
-  const std::size_t n = particles.size();
-  const WaterLaw& water = params_.water;
-  plate_share_.clear();
-  if (!(water.plate_added_mass > 0.0 && water.plate_piece_length > 0.0)) return;
-  plate_share_.assign(n, 1.0);
-  // the pieces: one sequential pass over the intact bonds (the same for any thread count)
-  UnionFind pieces(n);
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.state[b] == BondState::intact) pieces.unite(bonds.i[b], bonds.j[b]);
-  }
-  std::vector<double> cells(n, 0.0);  // each root's cell area
-  for (std::size_t p = 0; p < n; ++p)
-    cells[pieces.find(static_cast<std::uint32_t>(p))] += particles.cell_area[p];
-  for (std::size_t p = 0; p < n; ++p)
-    plate_share_[p] = water.plate_share(cells[pieces.find(static_cast<std::uint32_t>(p))]);
 }
 
 void Simulation::compute_contact_loads(double dt) {
@@ -933,7 +679,8 @@ MemoryUse Simulation::memory_use() const {
   m.neighbors = neighbors.memory_bytes();
   for (const Structure& s : structures) m.structures += held_bytes(s.slots);
   m.other = held_bytes(breaks, applied_force, applied_torque, block_sums_, in_contact_as_i_,
-                       in_contact_as_j_, pair_offset_, plate_share_) +
+                       in_contact_as_j_, pair_offset_, plate_share_, piece_cells_, pieces_.parent,
+                       pieces_.size) +
             held_bytes(thread_breaks_);
   for (const auto& tb : thread_breaks_) m.other += held_bytes(tb);
   return m;

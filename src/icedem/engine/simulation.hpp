@@ -11,6 +11,7 @@
 #include "icedem/core/bonds.hpp"
 #include "icedem/core/particles.hpp"
 #include "icedem/geometry/structure.hpp"
+#include "icedem/math/union_find.hpp"
 #include "icedem/models/linear_contact.hpp"
 #include "icedem/models/parallel_bond.hpp"
 #include "icedem/models/water.hpp"
@@ -177,6 +178,8 @@ class Simulation {
   bool contact_offsets_ = false;
   std::vector<double> pair_offset_;
   std::vector<double> plate_share_;  // plate_shares()
+  UnionFind pieces_{0};              // update_plate_shares' scratch
+  std::vector<double> piece_cells_;
 };
 
 // Number of particles summed together before block sums are added in order: sums over particles

@@ -13,8 +13,12 @@ namespace icedem {
 struct UnionFind {
   std::vector<std::uint32_t> parent;
   std::vector<std::size_t> size;  // of a root's set
-  explicit UnionFind(std::size_t n) : parent(n), size(n, 1) {
+  explicit UnionFind(std::size_t n) { reset(n); }
+  // n sets of one each again (the arrays keep their capacity: no allocation for the same n)
+  void reset(std::size_t n) {
+    parent.resize(n);
     std::iota(parent.begin(), parent.end(), 0u);
+    size.assign(n, 1);
   }
   std::uint32_t find(std::uint32_t a) {
     while (parent[a] != a) {
