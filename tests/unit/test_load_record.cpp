@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "icedem/analysis/load_analysis.hpp"
+#include "icedem/analysis/psd.hpp"
 #include "icedem/io/records.hpp"
 #include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/model.hpp"
@@ -110,6 +111,84 @@ TEST(LoadAnalysis, ReadsTheIntervalMeanAndSaysSo) {
   const LoadAnalysis b = analyze_load(r, s);
   EXPECT_EQ(b.record, "instantaneous");
   EXPECT_EQ(b.max_force, 200.0);
+}
+
+// 1 kHz interval means of 50 N + 40 N sin(2 pi t), t in [0, 3) s: maxima of 90 N at 0.25 + k s,
+// minima of 10 N between them, so each maximum is a peak of its own (Rayleigh fraction 0.5)
+LoadRecord slow_sine_record() {
+  LoadRecord r;
+  r.structure = "cone";
+  for (int k = 0; k < 3000; ++k) {
+    const double t = 0.001 * k;
+    r.time.push_back(t);
+    r.interval_mean.push_back(50.0 + 40.0 * std::sin(2.0 * std::numbers::pi * t));
+    r.load.push_back(r.interval_mean.back());
+    r.interval_max.push_back(r.interval_mean.back());
+  }
+  return r;
+}
+
+std::vector<Override> low_pass_10_hz(const std::string& start_time) {
+  return {{"analysis.lowpass_frequency", "10"},
+          {"analysis.start_time", start_time},
+          {"analysis.floor_fraction", "0.2"},
+          {"analysis.rayleigh_fraction", "0.5"}};
+}
+
+TEST(LoadAnalysis, ASpikeInTheRecordsLastSampleIsNeitherAPeakNorTheFilteredMaximum) {
+  // The zero-phase filter has no samples after the record's end, and its odd reflection pins the
+  // filtered end to the raw last sample: a 500 N sample there came through as a 500 N
+  // "maximum" of the 10 Hz record, and the filter rings before it. The stretch of two settling
+  // times (2 fs / cutoff = 200 samples, 0.2 s) at the end is left out of the peaks and of the
+  // filtered maximum (with one settling time, the ringing made a "peak" of 25 N at 2.894 s).
+  LoadRecord r = slow_sine_record();
+  r.interval_mean.back() = 500.0;
+  const Scenario s = load_scenario(tiny_cone, low_pass_10_hz("0.5"));
+  const LoadAnalysis a = analyze_load(r, s);
+  EXPECT_GT(a.filtered.back(), 400.0);  // the end is still the raw sample's, as written
+  EXPECT_EQ(a.max_force, 500.0);        // and the unfiltered maximum is the record's
+  // the sine's 90 N through |H|^2 = 1 / (1 + (1 Hz / 10 Hz)^4)
+  EXPECT_NEAR(a.max_filtered_force, 50.0 + 40.0 / (1.0 + 1e-4), 0.01);
+  EXPECT_NEAR(a.floor, 0.2 * a.max_filtered_force, 1e-12);
+  EXPECT_NEAR(a.filter_edge_end, 0.2, 1e-9);
+  EXPECT_EQ(a.filter_edge_start, 0.0);  // 500 samples precede the window, 200 are needed
+  ASSERT_EQ(a.peaks.size(), 2u);        // at 1.25 and 2.25 s (0.25 s is before the window)
+  for (const Peak& p : a.peaks) {
+    EXPECT_NEAR(p.force, 90.0, 0.02) << p.time;
+    EXPECT_EQ(a.time[p.index], p.time);  // an index into the analysed window
+  }
+}
+
+TEST(LoadAnalysis, TheLowPassHasTheSamplesBeforeTheWindowAsItsLeadIn) {
+  // a 500 N sample at the window's first instant: with the record before the window as the
+  // filter's lead-in it is smoothed as any sample inside the record is
+  LoadRecord r = slow_sine_record();
+  r.interval_mean[500] = 500.0;  // t = 0.5 s, the window's start
+  const Scenario s = load_scenario(tiny_cone, low_pass_10_hz("0.5"));
+  const LoadAnalysis a = analyze_load(r, s);
+  const std::vector<double> whole = lowpass_zero_phase(r.interval_mean, 1000.0, 10.0);
+  ASSERT_EQ(a.filtered.size(), whole.size() - 500);
+  for (std::size_t k = 0; k < a.filtered.size(); ++k) {
+    EXPECT_NEAR(a.filtered[k], whole[k + 500], 1e-9) << k;
+  }
+  EXPECT_LT(a.filtered.front(), 150.0);  // the window's own padding kept it at 500 N
+  EXPECT_EQ(a.filter_edge_start, 0.0);
+  // a window that starts with the record has no lead-in: its first 0.2 s are left out too
+  const LoadAnalysis b = analyze_load(r, load_scenario(tiny_cone, low_pass_10_hz("0")));
+  EXPECT_NEAR(b.filter_edge_start, 0.2, 1e-9);
+  EXPECT_NEAR(b.filter_edge_end, 0.2, 1e-9);
+  ASSERT_EQ(b.peaks.size(), 3u);  // at 0.25, 1.25 and 2.25 s
+  for (const Peak& p : b.peaks) {
+    EXPECT_GE(p.time, 0.2);
+    EXPECT_LE(p.time, r.time.back() - 0.2 + 1e-9);
+  }
+  // without a low-pass nothing is left out
+  const LoadAnalysis c = analyze_load(
+      r, load_scenario(tiny_cone,
+                       {{"analysis.lowpass_frequency", "0"}, {"analysis.start_time", "0"}}));
+  EXPECT_EQ(c.filter_edge_start, 0.0);
+  EXPECT_EQ(c.filter_edge_end, 0.0);
+  EXPECT_EQ(c.max_filtered_force, 500.0);
 }
 
 }  // namespace

@@ -167,8 +167,12 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.record = record.has_interval() ? "interval_mean" : "instantaneous";
   const std::vector<double>& load = record.has_interval() ? record.interval_mean : record.load;
   std::vector<double> t, f, step_max;
+  std::vector<double> lead_in;  // the load before the analysed window, for the low-pass only
   for (std::size_t k = 0; k < record.time.size(); ++k) {
-    if (record.time[k] + 1e-12 < o.start_time) continue;
+    if (record.time[k] + 1e-12 < o.start_time) {
+      lead_in.push_back(load[k]);
+      continue;
+    }
     t.push_back(record.time[k]);
     f.push_back(load[k]);
     if (record.has_interval()) step_max.push_back(record.interval_max[k]);
@@ -190,13 +194,35 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.max_force = *std::max_element(f.begin(), f.end());
   if (!step_max.empty()) a.max_step_force = *std::max_element(step_max.begin(), step_max.end());
   std::vector<double> filtered = f;
+  std::size_t head = 0, tail = 0;  // samples at the window's ends left out of the peaks
   if (o.lowpass_frequency > 0.0 && o.lowpass_frequency < 0.5 * a.sample_rate) {
-    filtered = lowpass_zero_phase(f, a.sample_rate, o.lowpass_frequency);
+    // The low-pass runs over the whole record, so that the window's start has the samples
+    // before analysis.start_time as its lead-in. Where the filter has no samples on one side
+    // (the record's end; its start, when the window starts there), the zero-phase filter's
+    // output follows the raw samples (the odd reflection pins the end value) and rings after a
+    // jump there, so the peaks and the filtered maximum come from the samples at least two
+    // settling times (2 fs / cutoff samples) inside the record: the Butterworth's ringing decays
+    // as exp(-zeta omega_c t), to 1.2 % after one settling time and to 1.4e-4 after two.
+    std::vector<double> whole = lead_in;
+    whole.insert(whole.end(), f.begin(), f.end());
+    const std::vector<double> y = lowpass_zero_phase(whole, a.sample_rate, o.lowpass_frequency);
+    filtered.assign(y.begin() + static_cast<std::ptrdiff_t>(lead_in.size()), y.end());
+    const auto edge = 2 * static_cast<std::size_t>(std::ceil(a.sample_rate / o.lowpass_frequency));
+    head = lead_in.size() >= edge ? 0 : edge - lead_in.size();
+    tail = edge;
+    if (head + tail + 3 > f.size()) head = tail = 0;  // too short a record to spare its ends
   }
+  a.filter_edge_start = t[head] - t.front();
+  a.filter_edge_end = t.back() - t[t.size() - 1 - tail];
+  const auto from = static_cast<std::ptrdiff_t>(head);
+  const auto to = static_cast<std::ptrdiff_t>(t.size() - tail);
   // the floor is a fraction of the maximum of the record the peaks are taken from
-  a.max_filtered_force = *std::max_element(filtered.begin(), filtered.end());
+  a.max_filtered_force = *std::max_element(filtered.begin() + from, filtered.begin() + to);
   a.floor = o.floor_fraction * a.max_filtered_force;
-  a.peaks = select_peaks(t, filtered, a.floor, o.rayleigh_fraction);
+  a.peaks = select_peaks(std::vector<double>(t.begin() + from, t.begin() + to),
+                         std::vector<double>(filtered.begin() + from, filtered.begin() + to),
+                         a.floor, o.rayleigh_fraction);
+  for (Peak& p : a.peaks) p.index += head;  // an index into the analysed window
   a.time = t;
   a.load = f;
   a.filtered = std::move(filtered);
@@ -277,6 +303,9 @@ nlohmann::json load_analysis_json(const LoadAnalysis& a, const Scenario& s) {
   j["max_force_N"] = a.max_force;
   if (std::isfinite(a.max_step_force)) j["max_step_force_N"] = a.max_step_force;
   j["max_filtered_force_N"] = a.max_filtered_force;
+  // the ends of the window where the low-pass has no samples on one side: no peak and no
+  // filtered maximum is taken there
+  j["filter_edges_left_out_s"] = {a.filter_edge_start, a.filter_edge_end};
   j["mean_peak_force_N"] = a.stats.mean;
   j["peak_force_std_N"] = a.stats.std_dev;
   j["peak_count"] = a.stats.count;

@@ -46,6 +46,10 @@ struct LoadAnalysis {
   double max_step_force = NAN;      // the largest load of any step in the analysed part [N]
   double max_filtered_force = 0.0;  // of the low-passed record the peaks come from [N]
   double floor = 0.0;               // absolute peak floor: floor_fraction x max_filtered_force [N]
+  // the window's first and last stretches where the low-pass lacks samples on one side (the
+  // record's end; its start when no samples precede the window): left out of the peaks and of
+  // max_filtered_force [s]; 0 without a low-pass
+  double filter_edge_start = 0.0, filter_edge_end = 0.0;
   std::vector<double> time, load, filtered;  // the analysed record and its low-passed version
   std::vector<Peak> peaks;                   // on the (filtered) record
   PeakStatistics stats;
