@@ -3,6 +3,7 @@
 // interval mean.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -173,15 +174,32 @@ TEST(LoadAnalysis, TheLowPassHasTheSamplesBeforeTheWindowAsItsLeadIn) {
   }
   EXPECT_LT(a.filtered.front(), 150.0);  // the window's own padding kept it at 500 N
   EXPECT_EQ(a.filter_edge_start, 0.0);
-  // a window that starts with the record has no lead-in: its first 0.2 s are left out too
-  const LoadAnalysis b = analyze_load(r, load_scenario(tiny_cone, low_pass_10_hz("0")));
+  // a window that starts with the record has no lead-in: its first 0.2 s are left out too, and a
+  // 500 N first sample is neither a peak nor the filtered maximum
+  LoadRecord first = slow_sine_record();
+  first.interval_mean.front() = 500.0;
+  const LoadAnalysis b = analyze_load(first, load_scenario(tiny_cone, low_pass_10_hz("0")));
   EXPECT_NEAR(b.filter_edge_start, 0.2, 1e-9);
   EXPECT_NEAR(b.filter_edge_end, 0.2, 1e-9);
+  EXPECT_GT(b.filtered.front(), 400.0);
+  EXPECT_NEAR(b.max_filtered_force, 50.0 + 40.0 / (1.0 + 1e-4), 0.01);
   ASSERT_EQ(b.peaks.size(), 3u);  // at 0.25, 1.25 and 2.25 s
   for (const Peak& p : b.peaks) {
-    EXPECT_GE(p.time, 0.2);
-    EXPECT_LE(p.time, r.time.back() - 0.2 + 1e-9);
+    EXPECT_NEAR(p.force, 90.0, 0.02) << p.time;
+    EXPECT_EQ(b.time[p.index], p.time);  // an index into the analysed window, past its head
   }
+  // a record too short to spare 0.2 s at both ends (0.3 s) is analysed whole, and says so
+  LoadRecord short_record = slow_sine_record();
+  short_record.time.resize(301);
+  short_record.interval_mean.resize(301);
+  short_record.load.resize(301);
+  short_record.interval_max.resize(301);
+  const LoadAnalysis d = analyze_load(short_record, load_scenario(tiny_cone, low_pass_10_hz("0")));
+  EXPECT_EQ(d.filter_edge_start, 0.0);
+  EXPECT_EQ(d.filter_edge_end, 0.0);
+  EXPECT_EQ(d.max_filtered_force, *std::max_element(d.filtered.begin(), d.filtered.end()));
+  ASSERT_EQ(d.peaks.size(), 1u);              // the sine's maximum at 0.25 s
+  EXPECT_NEAR(d.peaks[0].time, 0.25, 0.005);  // 2 ms early: the end 0.05 s away pulls the filter
   // without a low-pass nothing is left out
   const LoadAnalysis c = analyze_load(
       r, load_scenario(tiny_cone,

@@ -210,7 +210,9 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
     const auto edge = 2 * static_cast<std::size_t>(std::ceil(a.sample_rate / o.lowpass_frequency));
     head = lead_in.size() >= edge ? 0 : edge - lead_in.size();
     tail = edge;
-    if (head + tail + 3 > f.size()) head = tail = 0;  // too short a record to spare its ends
+    // a record too short to spare both ends (under four settling times, e.g. a test run) is
+    // analysed whole, its ends included, and analysis.json says so (both stretches 0)
+    if (head + tail + 3 > f.size()) head = tail = 0;
   }
   a.filter_edge_start = t[head] - t.front();
   a.filter_edge_end = t.back() - t[t.size() - 1 - tail];

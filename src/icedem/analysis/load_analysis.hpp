@@ -48,7 +48,8 @@ struct LoadAnalysis {
   double floor = 0.0;               // absolute peak floor: floor_fraction x max_filtered_force [N]
   // the window's first and last stretches where the low-pass lacks samples on one side (the
   // record's end; its start when no samples precede the window): left out of the peaks and of
-  // max_filtered_force [s]; 0 without a low-pass
+  // max_filtered_force [s]; 0 without a low-pass, and for a record too short to spare both
+  // (analysed whole, its ends included)
   double filter_edge_start = 0.0, filter_edge_end = 0.0;
   std::vector<double> time, load, filtered;  // the analysed record and its low-passed version
   std::vector<Peak> peaks;                   // on the (filtered) record

@@ -44,7 +44,9 @@ std::vector<double> detrend_linear(const std::vector<double>& x);
 // shift). The ends are padded by odd reflection over the filter's settling time (fs / cutoff
 // samples, at least 3 x filter order, at most what the record allows) and each pass starts from
 // the filter's steady state for its first sample (as scipy's filtfilt does): a constant passes
-// unchanged and the ends carry little transient. cutoff in (0, fs/2).
+// unchanged. The odd reflection pins the filtered ends to the end samples, and the output rings
+// after a jump there: callers that look for extremes leave out about 2 / cutoff at an end without
+// samples beyond it (load_analysis.cpp). cutoff in (0, fs/2).
 // Throws std::invalid_argument for fs <= 0, a cutoff outside (0, fs/2) or non-finite samples.
 std::vector<double> lowpass_zero_phase(const std::vector<double>& x, double fs, double cutoff);
 

@@ -308,14 +308,16 @@ std::vector<Key> structure_and_run_keys() {
        .dim = Dim::time,
        .def = constant(0.0),
        .range = non_negative,
-       .doc = "the record before this time is left out (e.g. the approach)",
+       .doc = "the record before this time is left out of the analysis (e.g. the approach); the "
+              "low-pass still uses it as its lead-in",
        .to = in(&Scenario::analysis, &AnalysisScenario::start_time),
        .read_by = sheet_runs},
       {.name = "analysis.lowpass_frequency",
        .dim = Dim::frequency,
        .def = constant(10.0),
        .range = non_negative,
-       .doc = "zero-phase 2nd-order Butterworth low-pass before peak selection; 0 for none",
+       .doc = "zero-phase 2nd-order Butterworth low-pass before peak selection; 0 for none. No "
+              "peak is taken within 2 / this frequency of an end the filter has no samples beyond",
        .to = in(&Scenario::analysis, &AnalysisScenario::lowpass_frequency),
        .read_by = sheet_runs},
       {.name = "analysis.rayleigh_fraction",
@@ -328,7 +330,8 @@ std::vector<Key> structure_and_run_keys() {
       {.name = "analysis.floor_fraction",
        .def = constant(0.2),
        .range = half_open(0.0, 1.0),
-       .doc = "peaks below this fraction of the (low-passed) record maximum are dropped",
+       .doc = "peaks below this fraction of the (low-passed) record maximum are dropped (the "
+              "maximum taken where the peaks are)",
        .to = in(&Scenario::analysis, &AnalysisScenario::floor_fraction),
        .read_by = sheet_runs},
       {.name = "analysis.psd_segment",
