@@ -207,7 +207,7 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
     whole.insert(whole.end(), f.begin(), f.end());
     const std::vector<double> y = lowpass_zero_phase(whole, a.sample_rate, o.lowpass_frequency);
     filtered.assign(y.begin() + static_cast<std::ptrdiff_t>(lead_in.size()), y.end());
-    const auto edge = 2 * static_cast<std::size_t>(std::ceil(a.sample_rate / o.lowpass_frequency));
+    const std::size_t edge = 2 * lowpass_settling_samples(a.sample_rate, o.lowpass_frequency);
     head = lead_in.size() >= edge ? 0 : edge - lead_in.size();
     tail = edge;
     // a record too short to spare both ends (under four settling times, e.g. a test run) is

@@ -191,6 +191,10 @@ Spectrum welch_psd(const std::vector<double>& x, double fs, const WelchOptions& 
   return sp;
 }
 
+std::size_t lowpass_settling_samples(double fs, double cutoff) {
+  return static_cast<std::size_t>(std::ceil(fs / cutoff));
+}
+
 std::vector<double> lowpass_zero_phase(const std::vector<double>& x, double fs, double cutoff) {
   if (!(fs > 0.0) || !std::isfinite(fs))
     throw std::invalid_argument("lowpass_zero_phase: the sampling rate must be positive");
@@ -202,7 +206,7 @@ std::vector<double> lowpass_zero_phase(const std::vector<double>& x, double fs, 
 
   constexpr std::size_t kOrder = 2;
   // the padding spans the filter's settling time (about fs / cutoff samples), at least 3 x order
-  const auto settle = static_cast<std::size_t>(std::ceil(fs / cutoff));
+  const std::size_t settle = lowpass_settling_samples(fs, cutoff);
   const std::size_t pad = std::min<std::size_t>(std::max<std::size_t>(3 * kOrder, settle), n - 1);
   // Odd reflection about the end samples: 2 x[0] - x[pad..1], x, 2 x[n-1] - x[n-2..n-1-pad].
   std::vector<double> y(n + 2 * pad);

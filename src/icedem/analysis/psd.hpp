@@ -50,4 +50,8 @@ std::vector<double> detrend_linear(const std::vector<double>& x);
 // Throws std::invalid_argument for fs <= 0, a cutoff outside (0, fs/2) or non-finite samples.
 std::vector<double> lowpass_zero_phase(const std::vector<double>& x, double fs, double cutoff);
 
+// The low-pass's settling time in samples, ceil(fs / cutoff): its padding's length, and the unit
+// of the stretch an analysis leaves out at an end without samples beyond it.
+std::size_t lowpass_settling_samples(double fs, double cutoff);
+
 }  // namespace icedem
