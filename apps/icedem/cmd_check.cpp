@@ -54,11 +54,8 @@ std::string plate_lines(const Model& m, const Scenario& s) {
   double mass = 0.0;
   for (std::uint32_t p = m.sheet.first; p < m.sheet.first + m.sheet.count; ++p) mass += ps.m[p];
   const double d = s.ice.particle_diameter;
-  const double row_pitch = s.ice.packing == Packing::hexagonal ? d * std::sqrt(3.0) / 2.0 : d;
-  // the sheet's rectangle (random packing: lo and hi are it shrunk by D/2)
+  const auto [extent_x, extent_y] = sheet_extent(m.sheet, d);
   const bool random = s.ice.packing == Packing::random;
-  const double extent_x = random ? m.sheet.hi.x - m.sheet.lo.x + d : m.sheet.columns * d;
-  const double extent_y = random ? m.sheet.hi.y - m.sheet.lo.y + d : m.sheet.rows * row_pitch;
   const double area = extent_x * extent_y;
   const double h = s.ice.thickness, e = s.analysis.elastic_modulus, nu = s.analysis.poisson_ratio;
   const double ice_rigidity = e * h * h * h / (12.0 * (1.0 - nu * nu));

@@ -325,6 +325,28 @@ TEST(BendingKinematic, LoadingThroughTheParticlesMatchesTheRodsWhereTheyAgree) {
   EXPECT_NEAR(e.slope, c.slope, 0.02 * c.slope);
 }
 
+TEST(BendingFourPoint, OneLayerFailsAtThePureBendingLoad) {
+  // between the loading lines the moment is constant, M = F (S - S_i) / 4, and every bond of the
+  // chain carries it: sigma_f = 3 F (S - S_i) / (2 b h^2) = 6 pi / 32 sigma_b (beam theory of the
+  // bond's disc, physics notes section 6), without the three-point test's S / (S - D)
+  BendingSpec spec = beam(0.1, 1);
+  spec.kinematic = true;
+  spec.inner_span = 0.2;  // S / 3
+  const BendingResult r = run(spec);
+  ASSERT_TRUE(r.failed) << r.stop_reason;
+  EXPECT_NEAR(r.flexural_strength / 0.6e6, 6.0 * std::numbers::pi / 32.0, 0.01);
+  EXPECT_LT(std::fabs(r.reaction_balance), 0.01);
+}
+
+TEST(BendingFourPoint, RejectsAnInnerSpanItCannotLoad) {
+  BendingSpec spec = beam(0.1, 1);
+  spec.inner_span = 0.2;  // rods: no four-point loading
+  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+  spec.kinematic = true;
+  spec.inner_span = 0.55;  // beyond S - 2 D
+  EXPECT_THROW(BendingTest{spec}, std::invalid_argument);
+}
+
 TEST(BendingKinematic, RodsClearTheLargestSpheresOfADispersedBeam) {
   // with a size dispersion the rods start at the lowest and highest particle surface: no
   // particle starts in contact with them deeper than round-off

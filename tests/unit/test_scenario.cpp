@@ -424,6 +424,106 @@ TEST(ScenarioModel, SameScenarioSameModel) {
   EXPECT_NE(build_model(s2, 1).sim->state_hash(), a.sim->state_hash());
 }
 
+TEST(ScenarioModel, ARodIsALineLoadAcrossTheSheet) {
+  std::string text = base;
+  text.erase(text.find("[structure]"), text.find("[run]") - text.find("[structure]"));
+  text += R"(
+[structure]
+kind = "rod"
+diameter = "32 mm"
+axis = [0.0, 2.0, 0.0]
+position = [0.016, 0.0, -0.06]
+direction = [0.0, 0.0, 1.0]
+velocity = "5 mm/s"
+)";
+  const Scenario s = parse_scenario(text, "rod.toml");
+  ASSERT_EQ(s.structures.size(), 1u);
+  EXPECT_EQ(s.structures[0].kind, StructureKind::rod);
+  EXPECT_EQ(s.structures[0].name, "rod");
+  EXPECT_DOUBLE_EQ(s.structures[0].axis.y, 1.0);  // normalised
+  const Model m = build_model(s, 1);
+  const auto* rod = std::get_if<Rod>(&m.sim->structures[0].shape);
+  ASSERT_NE(rod, nullptr);
+  EXPECT_DOUBLE_EQ(rod->radius, 0.016);
+  EXPECT_DOUBLE_EQ(m.drive[0].z, 1.0);  // its ice load is the force against its rise
+  // the resolved file reads back to the same rod
+  const Scenario back = parse_scenario(resolved_toml(s, "0"), "rod.toml");
+  EXPECT_EQ(back.structures[0].kind, StructureKind::rod);
+  EXPECT_EQ(back.structures[0].axis, s.structures[0].axis);
+  // a rod has no default position
+  std::string nowhere = text;
+  nowhere.erase(nowhere.find("position = [0.016"),
+                std::string("position = [0.016, 0.0, -0.06]\n").size());
+  try {
+    (void)parse_scenario(nowhere, "rod.toml");
+    ADD_FAILURE() << "a rod without a position was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "structure.position");
+  }
+}
+
+TEST(ScenarioModel, ACantileverBeamStandsOutOfTheSheetWithItsFlanksCutAway) {
+  // a 0.6 m x 0.4 m sheet; a beam 0.3 m long and 0.1 m wide standing out of its x_min edge
+  std::string text = with("ice", "cantilever_length = 0.3");
+  EXPECT_THROW((void)parse_scenario(text, "c"), InputError);  // a length needs a width
+  text.insert(text.find("cantilever_length"), "cantilever_width = 0.1\n");
+  const Scenario cut = parse_scenario(text, "c");
+  const Model whole = build_model(parse_scenario(base, "c"), 1);
+  const Model m = build_model(cut, 1);
+  const ParticleStore &all = whole.sim->particles, &ps = m.sim->particles;
+  // the kept particles are the whole sheet's outside the flanks, in order, renumbered
+  const auto flank = [](const Vec3& x) { return x.x < 0.3 && std::fabs(x.y) > 0.05; };
+  std::vector<std::uint32_t> index(all.size(), UINT32_MAX);
+  std::uint32_t kept = 0, beam = 0;
+  for (std::uint32_t p = 0; p < all.size(); ++p) {
+    if (flank(all.x[p])) continue;
+    ASSERT_LT(kept, ps.size());
+    EXPECT_EQ(ps.x[kept].x, all.x[p].x);
+    EXPECT_EQ(ps.x[kept].y, all.x[p].y);
+    // floated as a whole: the smaller sheet's hydrostatic shift differs by round-off
+    EXPECT_NEAR(ps.x[kept].z, all.x[p].z, 1e-12);
+    EXPECT_EQ(ps.m[kept], all.m[p]);
+    EXPECT_EQ(ps.id[kept], kept);
+    beam += all.x[p].x < 0.3 ? 1 : 0;
+    index[p] = kept++;
+  }
+  EXPECT_EQ(kept, ps.size());
+  EXPECT_GT(beam, 0u);
+  EXPECT_LT(ps.size(), all.size());
+  EXPECT_EQ(m.sheet.count, ps.size());
+  EXPECT_EQ(m.sheet.per_layer, ps.size());  // one layer
+  // the bonds are the whole sheet's between kept particles, none more
+  std::size_t bonds = 0;
+  for (std::size_t b = 0; b < whole.sim->bonds.size(); ++b) {
+    const std::uint32_t i = index[whole.sim->bonds.i[b]], j = index[whole.sim->bonds.j[b]];
+    if (i == UINT32_MAX || j == UINT32_MAX) continue;
+    ASSERT_LT(bonds, m.sim->bonds.size());
+    EXPECT_EQ(m.sim->bonds.i[bonds], i);
+    EXPECT_EQ(m.sim->bonds.j[bonds], j);
+    ++bonds;
+  }
+  EXPECT_EQ(bonds, m.sim->bonds.size());
+  // bad beams: longer than the sheet leaves, no narrower than it
+  std::string longer = text;
+  longer.replace(longer.find("cantilever_length = 0.3"), 23, "cantilever_length = 0.59");
+  try {
+    (void)parse_scenario(longer, "c");
+    ADD_FAILURE() << "a beam as long as the sheet was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "ice.cantilever_length");
+    EXPECT_NE(std::string(e.what()).find("leaves no root"), std::string::npos);
+  }
+  std::string wide = text;
+  wide.replace(wide.find("cantilever_width = 0.1"), 22, "cantilever_width = 0.39");
+  try {
+    (void)parse_scenario(wide, "c");
+    ADD_FAILURE() << "a beam as wide as the sheet was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "ice.cantilever_width");
+    EXPECT_NE(std::string(e.what()).find("is not narrower than the sheet"), std::string::npos);
+  }
+}
+
 TEST(ScenarioModel, BuildsEveryKindOfStructure) {
   // a mesh file next to the scenario, named relative to it
   const testing::TempDir tmp;

@@ -67,6 +67,8 @@ packing = "hexagonal"
 mass_model = "solid"
 size_dispersion = 0.1
 position_jitter = 0.05
+cantilever_length = 0.2
+cantilever_width = 0.1
 [bond]
 tensile_strength = 1.5e5
 strength_distribution = "weibull"
@@ -123,6 +125,11 @@ kind = "mesh"
 file = "wall.stl"
 scale = 0.5
 position = [-2.0, 0.0, 0.0]
+[structure.platen]
+kind = "rod"
+diameter = 0.03
+axis = [0.0, 1.0, 0.0]
+position = [0.015, 0.0, 0.05]
 [boundary]
 x_min = "held"
 x_max = "free"
@@ -171,6 +178,7 @@ max_deflection = 0.01
 cut = true
 orientation_deg = 30.0
 kinematic = true
+inner_span = 0.2
 [bond]
 strength = 6e5
 strength_distribution = "normal"

@@ -247,16 +247,31 @@ BendingTest::BendingTest(const BendingSpec& spec) : spec_(spec), sim_(spec.sim) 
   // random packing and cut beams: the width of the beam's rectangle
   b_ = rows_known_ ? info_.rows * pitch : info_.hi.y - info_.lo.y + d;
   h_ = info_.layers * d;
-  // the mid-span plane is a plane of symmetry: its particles do not move along the beam
-  double span_mass = 0.0;
+  const double inner = spec.inner_span;
+  if (inner != 0.0 && (!spec.kinematic || !(inner > 0.0) || !(inner <= spec.span - 2.0 * d))) {
+    throw std::invalid_argument(
+        "four-point bending (an inner span) loads through the particles (kinematic) and needs an "
+        "inner span in (0, span - 2 D]");
+  }
+  // the mid-span plane is a plane of symmetry: its particles do not move along the beam (in
+  // four-point bending, where the moment is constant there, only the column nearest mid-span)
+  double span_mass = 0.0, nearest = std::numeric_limits<double>::infinity();
   for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
     const double x = ps.x0[p].x;
-    if (std::fabs(x) < 0.5 * d * (1.0 - 1e-9)) {
-      ps.held[p] |= dof::tx;
+    nearest = std::min(nearest, std::fabs(x));
+    const bool loaded = inner > 0.0 ? std::fabs(std::fabs(x) - 0.5 * inner) < 0.5 * d * (1.0 - 1e-9)
+                                    : std::fabs(x) < 0.5 * d * (1.0 - 1e-9);
+    if (loaded) {
+      if (inner == 0.0) ps.held[p] |= dof::tx;
       mid_.push_back(p);
     }
     if (std::fabs(std::fabs(x) - 0.5 * spec.span) < 0.5 * d * (1.0 + 1e-9)) supports_.push_back(p);
     if (std::fabs(x) <= 0.5 * spec.span) span_mass += ps.m[p];
+  }
+  if (inner > 0.0) {
+    for (std::uint32_t p = info_.first; p < info_.first + info_.count; ++p) {
+      if (std::fabs(ps.x0[p].x) == nearest) ps.held[p] |= dof::tx;
+    }
   }
   const double rs = 0.5 * spec.support_diameter, rp = 0.5 * spec.platen_diameter;
   const Vec3 along{0.0, 1.0, 0.0};
@@ -398,7 +413,7 @@ BendingResult BendingTest::result() const {
   r.platen_at_peak = pk.platen;
   r.deflection_at_peak = pk.deflection;
   r.time_at_peak = pk.time;
-  r.flexural_strength = 1.5 * pk.force * spec_.span / (b_ * h_ * h_);
+  r.flexural_strength = 1.5 * pk.force * (spec_.span - spec_.inner_span) / (b_ * h_ * h_);
   r.reaction_balance = pk.force > 0.0 ? (pk.reactions - pk.force) / pk.force : nan;
   // the load in the last sample before the first bond broke
   r.first_break_force = nan;

@@ -102,7 +102,12 @@ struct BendingSpec {
   // dispersion the rods would touch only the largest spheres (a point load on one grain); this
   // loads the whole section as a platen on a milled face does.
   bool kinematic = false;
-  double time_step = 0.0;  // [s]; 0: automatic
+  // four-point bending (kinematic only): the load is shared by the particles within D/2 of
+  // x = +-inner_span / 2 (the inner span between the two loading lines), so that the moment is
+  // constant between them, where no particle is held: only the column nearest mid-span is held
+  // along the beam (against a rigid drift). sigma_f = 3 F (S - S_i) / (2 b h^2). 0: three-point
+  double inner_span = 0.0;  // [m]
+  double time_step = 0.0;   // [s]; 0: automatic
   double time_step_safety = 0.5;
   bool allow_unstable_time_step = false;  // a set time step above the stability limit
   double sample_interval = 0.0;           // [s]; 0: the estimated time to failure / 1000

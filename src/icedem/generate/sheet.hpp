@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "icedem/core/particles.hpp"
@@ -73,6 +74,18 @@ struct SheetInfo {
   // i < j sorted by (i, j) (the candidates of random packing's in-layer bonds)
   std::vector<std::uint32_t> plane_i, plane_j;
 };
+
+// The rectangle the sheet's cells tile, x and y extents [m]: a lattice's columns x D and rows x
+// their pitch (D, or D sqrt(3)/2 hexagonal); a random sheet's rectangle (lo and hi are it shrunk
+// by D/2).
+inline std::pair<double, double> sheet_extent(const SheetInfo& sheet, double diameter) {
+  if (sheet.packing == Packing::random) {
+    return {sheet.hi.x - sheet.lo.x + diameter, sheet.hi.y - sheet.lo.y + diameter};
+  }
+  const double pitch =
+      sheet.packing == Packing::hexagonal ? diameter * std::sqrt(3.0) / 2.0 : diameter;
+  return {sheet.columns * diameter, sheet.rows * pitch};
+}
 
 // Adds the sheet's particles to ps: columns along x at spacing D, rows along y at spacing D
 // (square) or D sqrt(3)/2 with every other row shifted by D/2 (hexagonal), or the random pattern

@@ -50,6 +50,7 @@ nlohmann::ordered_json bending_result_json(const Scenario& s, const BendingResul
                    {"modelled_width_m", r.width},
                    {"modelled_thickness_m", r.thickness},
                    {"span_m", s.bending.span}};
+  if (s.bending.inner_span > 0.0) j["specimen"]["inner_span_m"] = s.bending.inner_span;
   j["particles"] = r.particles;
   j["bonds"] = r.bonds;
   j["area_fraction"] = r.area_fraction;

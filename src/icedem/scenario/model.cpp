@@ -47,6 +47,8 @@ Shape make_shape(const Scenario& s, const StructureScenario& st) {
         return Plane{st.normal};
       case StructureKind::mesh:
         return read_stl(st.file, st.scale);
+      case StructureKind::rod:
+        return Rod{st.axis, 0.5 * st.diameter};
     }
   } catch (const std::invalid_argument& e) {
     throw s.error(st.key_prefix, e.what());
@@ -77,6 +79,42 @@ SheetSpec sheet_spec(const Scenario& s) {
   sheet.seed = s.run.seed;
   sheet.mass_model = s.ice.mass_model;
   return sheet;
+}
+
+// Leaves out of the sheet the particles for which `drop(p)` holds (with their bonds), keeping the
+// others in order; the sheet's layers keep one pattern, so a column is dropped whole or not at
+// all when `drop` depends on the plan position only. Ids become the new indices.
+template <typename Drop>
+void leave_out(ParticleStore& ps, BondStore& bonds, SheetInfo& sheet, Drop drop) {
+  ParticleStore kept;
+  std::vector<std::uint32_t> index(ps.size(), UINT32_MAX);
+  std::vector<double> cells;
+  std::uint32_t per_layer = 0;
+  for (std::uint32_t p = 0; p < ps.size(); ++p) {
+    if (p >= sheet.first && p < sheet.first + sheet.count && drop(p)) continue;
+    const std::uint32_t k = kept.add(ps.x[p], ps.r[p], 1.0);
+    kept.set_mass(k, ps.m[p], ps.inertia(p));
+    kept.cell_area[k] = ps.cell_area[p];
+    kept.held[k] = ps.held[p];
+    kept.v[k] = ps.v[p];
+    index[p] = k;
+    if (p >= sheet.first && p < sheet.first + sheet.count) {
+      cells.push_back(sheet.cell_area[p - sheet.first]);
+      if (p < sheet.first + sheet.per_layer) ++per_layer;
+    }
+  }
+  BondStore kept_bonds;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const std::uint32_t i = index[bonds.i[b]], j = index[bonds.j[b]];
+    if (i != UINT32_MAX && j != UINT32_MAX) {
+      kept_bonds.add(i, j, bonds.radius[b], bonds.contact_offset[b]);
+    }
+  }
+  sheet.count = static_cast<std::uint32_t>(cells.size());
+  sheet.per_layer = per_layer;
+  sheet.cell_area = std::move(cells);
+  ps = std::move(kept);
+  bonds = std::move(kept_bonds);
 }
 
 }  // namespace
@@ -141,6 +179,7 @@ BendingSpec bending_spec(const Scenario& s, int threads) {
   b.cut = s.bending.cut;
   b.orientation_deg = s.bending.orientation_deg;
   b.kinematic = s.bending.kinematic;
+  b.inner_span = s.bending.inner_span;
   b.stop_fraction = s.bending.stop_fraction;
   b.max_deflection = s.bending.max_deflection;
   b.max_time = s.run.duration;
@@ -212,6 +251,13 @@ Model build_model(const Scenario& s, int threads) {
     throw s.error(s.ice.packing == Packing::random ? "ice.packing" : "ice", e.what());
   }
   bond_sheet(sim.particles, m.sheet, sim.bonds, s.bond.gap_tolerance, s.bond.radius_multiplier);
+  if (s.ice.cantilever_length > 0.0) {
+    // the beam stands out of the x_min edge: its flanks, x < L beyond half its width, are cut away
+    const double x_root = s.ice.cantilever_length, half = 0.5 * s.ice.cantilever_width;
+    const ParticleStore& ps = sim.particles;
+    leave_out(sim.particles, sim.bonds, m.sheet,
+              [&](std::uint32_t p) { return ps.x[p].x < x_root && std::fabs(ps.x[p].y) > half; });
+  }
   draw_bond_strengths(strength_scatter(s), sim.particles.id, sim.bonds);
   if (s.water.enabled) {  // the reader checked that the ice floats
     float_sheet(sim.particles, m.sheet.first, m.sheet.count, prm.water);

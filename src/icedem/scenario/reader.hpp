@@ -388,7 +388,8 @@ inline const std::vector<std::pair<std::string, StructureKind>> kind_names{
     {"cone", StructureKind::cone},
     {"cylinder", StructureKind::cylinder},
     {"plane", StructureKind::plane},
-    {"mesh", StructureKind::mesh}};
+    {"mesh", StructureKind::mesh},
+    {"rod", StructureKind::rod}};
 
 inline const std::vector<std::pair<std::string, StrengthDistribution>> strength_distribution_names{
     {"constant", StrengthDistribution::constant},

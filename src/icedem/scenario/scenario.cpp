@@ -78,6 +78,35 @@ void check_particle_diameter(Reader& r, Target& t) {
   }
 }
 
+// An in-situ cantilever beam lies inside the sheet and is at least one particle wide and long.
+void check_cantilever(Reader& r, Target& t) {
+  const IceScenario& ice = t.s->ice;
+  const double length = ice.cantilever_length, width = ice.cantilever_width;
+  if (length == 0.0 && width == 0.0) return;
+  if (length == 0.0) {
+    throw r.error("ice.cantilever_width", "a cantilever beam needs ice.cantilever_length too");
+  }
+  if (width == 0.0) {
+    throw r.error("ice.cantilever_length", "a cantilever beam needs ice.cantilever_width too");
+  }
+  if (!(length <= ice.length - 2.0 * ice.particle_diameter)) {
+    throw r.error("ice.cantilever_length",
+                  fmt::format("{:g} m leaves no root: the beam must be shorter than the sheet "
+                              "(ice.length = {:g} m) by at least 2 D",
+                              length, ice.length));
+  }
+  if (!(width <= ice.width - 2.0 * ice.particle_diameter)) {
+    throw r.error("ice.cantilever_width",
+                  fmt::format("{:g} m is not narrower than the sheet (ice.width = {:g} m) by at "
+                              "least 2 D: nothing would be cut beside it",
+                              width, ice.width));
+  }
+  if (length < ice.particle_diameter || width < ice.particle_diameter) {
+    throw r.error(width < ice.particle_diameter ? "ice.cantilever_width" : "ice.cantilever_length",
+                  "the cantilever beam must be at least one particle diameter long and wide");
+  }
+}
+
 void check_calibration(Reader& r, Target& t) {
   IceScenario& ice = t.s->ice;
   if (!ice.calibration.empty() && !ice.flexural_strength) {
@@ -270,6 +299,11 @@ void check_top_elevation(Reader& r, Target& t) {
   }
 }
 
+void check_axis(Reader& r, Target& t) {
+  if (!(norm(t.st->axis) > 0.0)) throw r.error(t.prefix + ".axis", "must not be the zero vector");
+  t.st->axis = unit(t.st->axis);
+}
+
 void check_normal(Reader& r, Target& t) {
   if (!(norm(t.st->normal) > 0.0))
     throw r.error(t.prefix + ".normal", "must not be the zero vector");
@@ -291,6 +325,18 @@ void check_position(Reader& r, Target& t) {
                     fmt::format("the cone does not reach the water surface: it spans z = {:.4g} "
                                 "to {:.4g} m and the water level is {:.4g} m",
                                 bottom, top, level));
+    }
+  } else if (st.kind == StructureKind::rod) {
+    // a rod across an in-situ cantilever beam (along y) loads the beam only between its tip and
+    // its root: beyond the root it would press on the sheet, before the tip on nothing
+    const IceScenario& ice = t.s->ice;
+    if (ice.cantilever_length > 0.0 && std::fabs(st.axis.x) < 1e-9 &&
+        (st.position.x < 0.0 || st.position.x >= ice.cantilever_length)) {
+      throw r.error(p + ".position",
+                    fmt::format("the rod misses the cantilever beam: its axis lies at x = {:g} m, "
+                                "the beam from its tip at x = 0 to its root at x = {:g} m "
+                                "(ice.cantilever_length)",
+                                st.position.x, ice.cantilever_length));
     }
   } else if (st.kind == StructureKind::mesh) {
     st.file = beside_scenario(r, st.file);
@@ -345,6 +391,7 @@ using Check = void (*)(Reader&, Target&);
 const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
     {"ice.calibration", check_calibration},
+    {"ice.cantilever_width", check_cantilever},
     {"bending.span", check_span},
     {"bending.orientation_deg", check_orientation},
     {"bond.strength", check_bond_strength},
@@ -355,6 +402,7 @@ const std::map<std::string_view, Check> checks{
     {"structure.top_diameter", check_top_diameter},
     {"structure.top_elevation", check_top_elevation},
     {"structure.normal", check_normal},
+    {"structure.axis", check_axis},
     {"structure.position", check_position},
     {"water.plate_added_mass", check_plate_added_mass},
     {"analysis.structure", check_analysis_structure},

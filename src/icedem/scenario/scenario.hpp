@@ -37,6 +37,9 @@ struct IceScenario {
   MassModel mass_model{};
   double size_dispersion{};  // [-]
   double position_jitter{};  // [-]
+  // an in-situ cantilever beam standing out of the x_min edge: length along x and width [m];
+  // 0: none
+  double cantilever_length{}, cantilever_width{};
   // sigma_f of the ice: the bond strength is derived from it by the calibration fit [Pa]
   std::optional<double> flexural_strength;
   std::string calibration;  // fit.json of a sweep for that derivation; "": the built-in fit
@@ -54,6 +57,7 @@ struct BendingScenario {
   bool cut{};                     // sawn from a larger sheet
   double orientation_deg{};       // of a cut beam's axis from the sheet's x axis [deg]
   bool kinematic{};               // loaded and supported through its particles
+  double inner_span{};            // four-point bending: between the loading lines [m]; 0: three
 };
 
 // How the bond strength was derived from ice.flexural_strength (Eq. 6 of the paper).
@@ -106,7 +110,7 @@ struct WaterScenario {
   Vec3 current;                       // [m/s]
 };
 
-enum class StructureKind : std::uint8_t { cone, cylinder, plane, mesh };
+enum class StructureKind : std::uint8_t { cone, cylinder, plane, mesh, rod };
 
 struct StructureScenario {
   std::string name;
@@ -125,8 +129,9 @@ struct StructureScenario {
   // cone
   double waterline_diameter{}, cone_angle_deg{}, top_diameter{}, height{};
   double shaft_height{};  // [m] above the cone's top; 0: none
-  // cylinder (diameter, bottom and top elevation)
+  // cylinder (diameter, bottom and top elevation); rod (diameter, axis)
   double diameter{}, bottom_elevation{}, top_elevation{};
+  Vec3 axis;  // rod: unit vector along its axis
   // plane (normal; `position` is a point on it)
   Vec3 normal;
   // mesh

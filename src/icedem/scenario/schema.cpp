@@ -83,6 +83,27 @@ std::vector<Key> sheet_keys() {
        .range = half_open(0.0, 0.25),
        .doc = "j: each centre moves in x and y by j D u, u uniform in [-1, 1]",
        .to = in(&Scenario::ice, &IceScenario::position_jitter)},
+      {.name = "ice.cantilever_length",
+       .dim = Dim::length,
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "L: an in-situ cantilever beam of this length and `cantilever_width` along x from "
+              "the x_min edge: the particles whose centres lie at x < L outside the beam's "
+              "width are left out, so the beam stands out of the sheet into open water with "
+              "its root attached (as a beam sawn on three sides, its flanks cut away); 0: "
+              "none. Less than `ice.length` (`scenarios/benchmarks/`, docs/models.md)",
+       .to = in(&Scenario::ice, &IceScenario::cantilever_length),
+       .read_by = sheet_runs,
+       .write = Key::unless_default},
+      {.name = "ice.cantilever_width",
+       .dim = Dim::length,
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "b: the cantilever beam's width, centred on y = 0; required (and less than "
+              "`ice.width`) with `cantilever_length`",
+       .to = in(&Scenario::ice, &IceScenario::cantilever_width),
+       .read_by = sheet_runs,
+       .write = Key::unless_default},
       {.name = "ice.flexural_strength",
        .dim = Dim::pressure,
        .def = none(),
@@ -184,6 +205,17 @@ std::vector<Key> sheet_keys() {
               "is what they resist). With `ice.size_dispersion` the rods touch only the largest "
               "spheres of a layer; this loads the whole section, as a platen on a milled face",
        .to = in(&Scenario::bending, &BendingScenario::kinematic),
+       .read_by = bending_tests,
+       .write = Key::unless_default},
+      {.name = "bending.inner_span",
+       .dim = Dim::length,
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "S_i: four-point bending (with `bending.kinematic`): the particles within D/2 of "
+              "x = +-S_i/2 move down, so that the moment is constant between them, where nothing "
+              "is held but the column nearest mid-span (along the beam); sigma_f = 3 F (S - S_i) "
+              "/ (2 b h^2), F the total load; at most S - 2 D. 0: three-point",
+       .to = in(&Scenario::bending, &BendingScenario::inner_span),
        .read_by = bending_tests,
        .write = Key::unless_default},
       // [contact]

@@ -63,7 +63,7 @@ enum ReadBy : std::uint8_t { sheet_runs = 1, bending_tests = 2, all_kinds = 3 };
 constexpr std::uint8_t bit(StructureKind k) {
   return static_cast<std::uint8_t>(1u << static_cast<unsigned>(k));
 }
-constexpr std::uint8_t all_structures = 0x0f;
+constexpr std::uint8_t all_structures = 0x1f;
 
 // What differs in a three_point_bending scenario (unset: as for an ice-structure run).
 struct BendingVariant {

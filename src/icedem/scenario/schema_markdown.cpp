@@ -112,8 +112,9 @@ std::string markdown_tables() {
   blocks.push_back(
       block("structure", sheet, [](const Key& k) { return k.structure_kinds == all_structures; }));
   for (const auto& [name, kind] : kind_names) {
-    blocks.push_back(
-        block(name, sheet, [kind = kind](const Key& k) { return k.structure_kinds == bit(kind); }));
+    blocks.push_back(block(name, sheet, [kind = kind](const Key& k) {
+      return k.structure_kinds != all_structures && (k.structure_kinds & bit(kind)) != 0;
+    }));
   }
   for (const char* name : {"boundary", "run", "output", "analysis"}) section(name);
   // the bending test's own keys, and those whose default or meaning differ there

@@ -25,6 +25,7 @@ std::optional<Value> default_position(const Target& t) {
     case StructureKind::cylinder:
       return Vec3{-0.5 * (st.diameter + d), 0.0, 0.0};
     case StructureKind::plane:
+    case StructureKind::rod:
       return std::nullopt;
     case StructureKind::mesh:
       break;
@@ -38,11 +39,12 @@ std::vector<Key> structure_and_run_keys() {
   using V = BendingVariant;
   const std::uint8_t cone = bit(StructureKind::cone), cylinder = bit(StructureKind::cylinder);
   const std::uint8_t plane = bit(StructureKind::plane), mesh = bit(StructureKind::mesh);
+  const std::uint8_t rod = bit(StructureKind::rod);
   return {
       // [structure] and [structure.NAME]: read once per structure, in this order
       {.name = "structure.kind",
        .def = constant(std::string("cone")),
-       .doc = "`\"cone\"`, `\"cylinder\"`, `\"plane\"` or `\"mesh\"`",
+       .doc = "`\"cone\"`, `\"cylinder\"`, `\"plane\"`, `\"mesh\"` or `\"rod\"`",
        .to = of_structure(&StructureScenario::kind),
        .read_by = sheet_runs,
        .structure_kinds = all_structures},
@@ -127,7 +129,13 @@ std::vector<Key> structure_and_run_keys() {
        .doc = "diameter",
        .to = of_structure(&StructureScenario::diameter),
        .read_by = sheet_runs,
-       .structure_kinds = cylinder},
+       .structure_kinds = static_cast<std::uint8_t>(cylinder | rod)},
+      {.name = "structure.axis",
+       .def = constant(Vec3{0.0, 1.0, 0.0}),
+       .doc = "direction of the rod's axis (normalised)",
+       .to = of_structure(&StructureScenario::axis),
+       .read_by = sheet_runs,
+       .structure_kinds = rod},
       {.name = "structure.bottom_elevation",
        .dim = Dim::length,
        .def = rule("water level - 0.5",
