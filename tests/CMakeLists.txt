@@ -180,6 +180,11 @@ find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
 add_output_test(cli.report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
+# the virtual tests of scenarios/benchmarks/ (floating strips and the in-situ cantilever): bad
+# input, and each test's strength at D = h, one seed, against its measured value
+add_output_test(cli.benchmarks "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/benchmarks.sh
+         $<TARGET_FILE:icedem> ${ICEDEM_TOML_PYTHON} ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-benchmarks)
 add_output_test(cli.ensemble_help "--resume" icedem ensemble --help)
 # `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
 add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
