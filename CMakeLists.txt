@@ -62,8 +62,10 @@ configure_file(src/icedem/run/builtin_files.cpp.in ${CMAKE_BINARY_DIR}/generated
                @ONLY)
 # the tool's own calibration fits (icedem calibrate sweep for each packing and strength scatter,
 # docs/models.md) are built in
+# (a sheet's default is the first listed for its packing and scatter; the others are named by
+# ice.calibration = "built-in:FILE")
 set(ICEDEM_FIT_FILES fit.json fit-hexagonal.json fit-random.json fit-random-weibull5.json
-                     fit-random-weibull5-2layers.json)
+                     fit-random-weibull5-2layers.json fit-random-weibull5-cantilever.json)
 set(ICEDEM_BUILTIN_FITS "")
 foreach(fit_file ${ICEDEM_FIT_FILES})
   file(READ data/calibration/${fit_file} fit_text)

@@ -198,9 +198,9 @@ add_output_test(cli.calibrate "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib
 add_output_test(cli.check_hsva_1010_paper
   "# model: 38844 particles \\(249 columns x 156 rows x 1 layers, 0.03203 m thick\\), 77283 bonds"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010-paper.toml)
-# the faithful sheet (shortened) weighs as solid ice
+# the faithful sheet (shortened) weighs as solid ice; its bonds come from its cantilevers' fit
 add_output_test(cli.check_hsva_1010
-  "fit-random-weibull5.json.*mass model solid: 29.47 kg/m\\^2"
+  "fit-random-weibull5-cantilever.json \\(a = 0 Pa, b = 1, c = 177951 Pa.*mass model solid: 29.47 kg/m\\^2"
   icedem check ${PROJECT_SOURCE_DIR}/scenarios/hsva-1010.toml --set ice.length=3 --set ice.width=2.5)
 # the water under the plate: rho_w l_c on the intact sheet, each piece its own share (or not)
 add_output_test(cli.check_plate_added_mass_per_piece
@@ -267,6 +267,16 @@ set_tests_properties(validation.hsva_1010_time_step_halved_ensembles PROPERTIES
                      FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_dt_half" LABELS targets)
 set_tests_properties(validation.hsva_1010_sheet_width_ensembles PROPERTIES
                      FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_wide" LABELS targets)
+
+# One flexural strength whatever the test (issue 31): the faithful sheet's floating strips (edge
+# load, 60 degree slope) and in-situ cantilevers, 8 seeds each (about 12 minutes on two cores),
+# each within 10 % of the target at its peak. Red while the sheet's strength depends on the test.
+add_test(NAME validation.strength_by_test
+         COMMAND sh -c "rm -rf \"$2\" && ICEDEM=\"$1\" bash \"$3\" \"$2\" >/dev/null && \"$4\" \"$5\" \"$2/results.json\""
+                 sh $<TARGET_FILE:icedem> ${CMAKE_CURRENT_BINARY_DIR}/validation-strength-by-test
+                 ${PROJECT_SOURCE_DIR}/tools/strength_by_test.sh ${ICEDEM_TOML_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_strength_by_test.py)
+set_tests_properties(validation.strength_by_test PROPERTIES LABELS targets TIMEOUT 7200)
 
 # The default calibration sweep (about 12 minutes on two cores) reproduces the fit built into
 # icedem (data/calibration/fit.json).

@@ -40,5 +40,7 @@ for t in $tests; do
     --out "$out/$t" --quiet "${sets[@]}"
   folders+=("$out/$t"/run-*)
 done
-python3 "$root/tools/benchmark_strength.py" "${folders[@]}" --json "$out/results.json" \
-  --table "$out/table.md"
+# the table's intervals come from the icedem module of the same build (its C++ statistics)
+PYTHONPATH="$(dirname "$icedem")/python${PYTHONPATH:+:$PYTHONPATH}" \
+  python3 "$root/tools/benchmark_strength.py" "${folders[@]}" --json "$out/results.json" \
+    --table "$out/table.md"

@@ -6,20 +6,7 @@ set -u
 icedem=$1 scenario=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 failures=0
-# expect REGEX ARGS...: exit code 2 and stderr matching REGEX
-expect() {
-  local regex=$1
-  shift
-  local err rc
-  err=$("$icedem" "$@" 2>&1 >/dev/null)
-  rc=$?
-  if [ "$rc" -ne 2 ] || ! printf '%s' "$err" | grep -Eq -- "$regex"; then
-    echo "FAIL: icedem $* -> exit $rc: $err (expected exit 2 and /$regex/)"
-    failures=$((failures + 1))
-  else
-    echo "ok: $err"
-  fi
-}
+source "$(dirname "$0")/expect_exit_2.sh"  # expect REGEX ARGS...
 # writes the scenario with `sed` expression $2 applied into $work/$1.toml
 variant() { sed -e "$2" "$scenario" > "$work/$1.toml"; }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The virtual tests of scenarios/benchmarks/: bad input gets file, line, key and exit 2; each test
-# (at D = h, one seed, a shortened geometry) gives the strength it gave when it was measured
-# (docs/validation.md, "Strength by test"), within a stated tolerance, so that a change of the
+# (at D = h, seed 1, the strips 1.5 m long, 4.5 s) gives the strength it gave when it was measured
+# (docs/journal/validation-journal.md, "Strength by test"), within 10 %, so that a change of the
 # sheet's strength is caught; the analysis refuses what is not a benchmark.
 # usage: benchmarks.sh ICEDEM PYTHON SOURCE_DIR WORKDIR [TEST...]   (TEST: bad_input edge slope cantilever)
 set -u
@@ -16,19 +16,7 @@ fail() {
   echo "FAIL: $*"
   failures=$((failures + 1))
 }
-# expect REGEX ARGS...: exit code 2 and stderr matching REGEX
-expect() {
-  local regex=$1
-  shift
-  local err rc
-  err=$("$icedem" "$@" 2>&1 >/dev/null)
-  rc=$?
-  if [ "$rc" -ne 2 ] || ! printf '%s' "$err" | grep -Eq -- "$regex"; then
-    fail "icedem $* -> exit $rc: $err (expected exit 2 and /$regex/)"
-  else
-    echo "ok: $err"
-  fi
-}
+source "$(dirname "$0")/expect_exit_2.sh"  # expect REGEX ARGS...
 # within NAME VALUE LOW HIGH
 within() {
   if "$python" -c "import sys; v = float('$2'); sys.exit(0 if $3 <= v <= $4 else 1)"; then
@@ -62,6 +50,8 @@ for t in $tests; do
       sed -e '/^position = /d' "$bench/strip-edge-load.toml" > "$work/noposition.toml"
       expect "noposition.toml: key 'structure.position': missing required value" \
         check "$work/noposition.toml"
+      expect "key 'ice.calibration': no fit named 'nope.json' is built in \\(built in: fit.json, .*fit-random-weibull5-cantilever.json\\)" \
+        check "$src/scenarios/hsva-1010.toml" --set 'ice.calibration="built-in:nope.json"'
       expect "key 'structure.diameter': must be positive, found -1" \
         check "$bench/strip-edge-load.toml" --set structure.diameter=-1
       # the analysis: a slope outside 5-85 degrees, a folder that is no run

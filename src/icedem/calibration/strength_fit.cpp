@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -263,6 +264,15 @@ const StrengthFit* find_builtin_fit(std::string_view packing, double size_disper
     }
   }
   return first;
+}
+
+const StrengthFit* find_builtin_fit_file(std::string_view name) {
+  const std::vector<StrengthFit>& fits = builtin_strength_fits();
+  const std::vector<BuiltinFitText>& texts = builtin_fit_texts();
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    if (std::filesystem::path(texts[k].file).filename() == name) return &fits[k];
+  }
+  return nullptr;
 }
 
 nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {

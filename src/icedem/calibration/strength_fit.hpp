@@ -63,7 +63,8 @@ double pooled_spread(const std::vector<double>& x, const std::vector<double>& y)
 
 // The tool's own fits, built into the program: the sweeps of data/calibration/ (fit.json, the
 // default sweep: square packing; fit-hexagonal.json; fit-random.json, fit-random-weibull5.json and
-// fit-random-weibull5-2layers.json, see docs/models.md for how each was made), in that order.
+// fit-random-weibull5-2layers.json, fit-random-weibull5-cantilever.json, see docs/models.md
+// for how each was made), in that order.
 const std::vector<StrengthFit>& builtin_strength_fits();
 // The default sweep's (square packing, identical bonds).
 const StrengthFit& builtin_strength_fit();
@@ -71,6 +72,12 @@ const StrengthFit& builtin_strength_fit();
 // with shape 0, "weibull" with its modulus, "normal" with its CV) whose bending tests' range of
 // D/h holds diameter_ratio; where none does, the first made for these settings (whose range the
 // caller then reports); nullptr where none is made for them.
+// The prefix of ice.calibration that names a built-in fit by its file name instead of a file:
+// "built-in:fit-random-weibull5-cantilever.json".
+inline constexpr std::string_view builtin_fit_prefix = "built-in:";
+// The built-in fit made from data/calibration/NAME, or nullptr when none is.
+const StrengthFit* find_builtin_fit_file(std::string_view name);
+
 const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
                                     std::string_view distribution, double shape,
                                     double diameter_ratio);

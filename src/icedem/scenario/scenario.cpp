@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "icedem/calibration/builtin_fit.hpp"
 #include "icedem/calibration/strength_fit.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/math/uniform.hpp"
@@ -114,7 +115,10 @@ void check_calibration(Reader& r, Target& t) {
                   "a calibration fit is used only to derive the bond strength from "
                   "ice.flexural_strength, which is not given");
   }
-  if (!ice.calibration.empty()) ice.calibration = beside_scenario(r, ice.calibration);
+  // "built-in:NAME" names a fit built into icedem by its file name; anything else is a file
+  if (!ice.calibration.empty() && !ice.calibration.starts_with(builtin_fit_prefix)) {
+    ice.calibration = beside_scenario(r, ice.calibration);
+  }
 }
 
 // A bending specimen's length defaults to span + thickness.
@@ -164,6 +168,19 @@ BondDerivation derive_bond_strength(Reader& r, const Scenario& s, double& streng
                       packing, s.ice.size_dispersion, scatter_description(dist, shape), have));
     }
     fit = *builtin;
+  } else if (s.ice.calibration.starts_with(builtin_fit_prefix)) {
+    const std::string name = s.ice.calibration.substr(builtin_fit_prefix.size());
+    const StrengthFit* named = find_builtin_fit_file(name);
+    if (named == nullptr) {
+      std::string have;
+      for (const BuiltinFitText& t : builtin_fit_texts()) {
+        have += fmt::format("{}{}", have.empty() ? "" : ", ",
+                            std::filesystem::path(t.file).filename().string());
+      }
+      throw r.error("ice.calibration",
+                    fmt::format("no fit named '{}' is built in (built in: {})", name, have));
+    }
+    fit = *named;
   } else {
     try {
       fit = read_strength_fit(s.ice.calibration);

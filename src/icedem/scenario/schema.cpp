@@ -119,7 +119,10 @@ std::vector<Key> sheet_keys() {
       {.name = "ice.calibration",
        .def = constant(std::string()),
        .doc = "a `fit.json` written by `icedem calibrate sweep` (relative to the scenario file) "
-              "for `ice.flexural_strength` (an error without it); `\"\"`: the fit built into "
+              "for `ice.flexural_strength` (an error without it), or `\"built-in:FILE\"`, a fit "
+              "built into icedem named by its file in `data/calibration/` (e.g. "
+              "`\"built-in:fit-random-weibull5-cantilever.json\"`, the in-situ cantilevers' fit "
+              "of the faithful sheet); `\"\"`: the fit built into "
               "icedem for the sheet (`data/calibration/`: square packing, the default sweep; "
               "hexagonal; random with size dispersion 0.2, identical or Weibull (m = 5) bond "
               "strengths). The fit must have been made for the sheet's packing, size dispersion "
