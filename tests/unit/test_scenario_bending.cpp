@@ -155,12 +155,44 @@ TEST(FlexuralStrength, TakesTheBuiltInFitOfTheSheetsPackingAndScatter) {
     EXPECT_DOUBLE_EQ(derived(ice, bond), fit->reference_bond_strength / fit->at(1.0) * 60.6e3)
         << packing << " " << dist;
   }
-  // the built-in fits: the square one first, each for its own sheet
-  ASSERT_EQ(builtin_strength_fits().size(), 5u);
+  // the built-in fits: the square one first, each for its own sheet (the in-situ cantilevers' fit
+  // of the random Weibull sheet last: that sheet's default stays its three-point fit)
+  ASSERT_EQ(builtin_strength_fits().size(), 6u);
+  const StrengthFit* cantilever = find_builtin_fit_file("fit-random-weibull5-cantilever.json");
+  ASSERT_NE(cantilever, nullptr);
+  EXPECT_EQ(cantilever, &builtin_strength_fits().back());
+  EXPECT_NE(find_builtin_fit("random", 0.2, "weibull", 5.0, 1.0), cantilever);
+  EXPECT_EQ(find_builtin_fit_file("no-such-fit.json"), nullptr);
   EXPECT_EQ(&builtin_strength_fits().front(), &builtin_strength_fit());
   EXPECT_EQ(find_builtin_fit("square", 0.0, "constant", 0.0, 1.0), &builtin_strength_fit());
   EXPECT_EQ(find_builtin_fit("random", 0.0, "constant", 0.0, 1.0), nullptr);
   EXPECT_EQ(find_builtin_fit("random", 0.2, "weibull", 4.0, 1.0), nullptr);
+}
+
+TEST(FlexuralStrength, ABuiltInFitIsNamedByItsFile) {
+  // ice.calibration = "built-in:FILE": the fit of data/calibration/FILE built into icedem, with
+  // no file beside the scenario
+  std::string text = sheet;
+  text.insert(text.find("[structure]"),
+              "packing = \"random\"\nsize_dispersion = 0.2\n"
+              "calibration = \"built-in:fit-random-weibull5-cantilever.json\"\n");
+  text += "[bond]\nstrength_distribution = \"weibull\"\nweibull_modulus = 5\n";
+  const Scenario s = parse_scenario(text, "elsewhere/s.toml");
+  const StrengthFit* fit = find_builtin_fit_file("fit-random-weibull5-cantilever.json");
+  ASSERT_NE(fit, nullptr);
+  EXPECT_DOUBLE_EQ(s.bond.tensile_strength, fit->reference_bond_strength / fit->at(1.0) * 60.6e3);
+  ASSERT_TRUE(s.bond.derived.has_value());
+  EXPECT_NE(s.bond.derived->fit.find("fit-random-weibull5-cantilever.json"), std::string::npos);
+  std::string unknown = text;
+  unknown.replace(unknown.find("fit-random-weibull5-cantilever.json"), 35, "nothing.json");
+  try {
+    (void)parse_scenario(unknown, "s.toml");
+    ADD_FAILURE() << "an unknown built-in fit was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "ice.calibration");
+    EXPECT_NE(std::string(e.what()).find("no fit named 'nothing.json' is built in"),
+              std::string::npos);
+  }
 }
 
 TEST(FlexuralStrength, TwoRandomLayersTakeTheFitOfTheirOwnDiameterRatio) {
