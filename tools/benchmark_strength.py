@@ -15,8 +15,10 @@ one like them). The test is told from the run's structure:
   mu; the vertical edge load is V as above and the horizontal one H = xi V,
   xi = (sin a + mu cos a) / (cos a - mu sin a) (Croasdale 1980).
 
-Each test gives the load just before the first bond broke and the peak, the largest load before
-the crack ran through (the load fell below half of it; both from the record's interval means, smoothed by a centred 0.05 s running mean),
+Each test gives the load just before the first bond broke (the last row of the record before
+it, as recorded) and the peak, the largest load before the crack ran through (the load fell
+below half of it) of the record smoothed by a centred 0.05 s running mean. Loads are the
+record's interval means (a slope's vertical load its instantaneous force, sampled every row);
 both as sigma_f equivalents (the flexural strength the closed form needs for that load), and
 where the first break and the crack (the breaks of the 0.1 s after the peak) lay. D_p is
 the sheet's plate rigidity from the run's summary.json (lattice theory or measured); h its
@@ -142,11 +144,13 @@ def analyse(folder: Path) -> dict:
     beta = (k / (4.0 * dp)) ** 0.25
     target = sc.get("analysis", {}).get("flexural_strength")
     rec = load_record(folder, name)
+    raw = {key: list(rec[key]) for key in ("mean", "fz")}
     for key in ("mean", "fx", "fz"):
         rec[key] = smooth(rec["t"], rec[key])
     breaks = load_breaks(folder)
     t_first = breaks[0]["t"] if breaks else math.nan
-    # the load just before the first break: the last row before its step
+    # the load just before the first break: the last row before its step, unsmoothed (a window
+    # about it would hold the load after the break, one before it a lower load in a fast test)
     before = [i for i, t in enumerate(rec["t"]) if t < t_first]
     i_first = before[-1] if before else None
     i_peak = first_failure_peak(rec["t"], rec["mean"], t_first)
@@ -193,7 +197,7 @@ def analyse(folder: Path) -> dict:
             "beam_length_m": length,
             "beam_width_m": b,
             "lever_arm_m": arm,
-            "first_break_load_N": rec["mean"][i_first] if i_first is not None else None,
+            "first_break_load_N": raw["mean"][i_first] if i_first is not None else None,
             "peak_load_N": rec["mean"][i_peak],
             "peak_time_s": rec["t"][i_peak],
         }
@@ -226,18 +230,21 @@ def analyse(folder: Path) -> dict:
             vertical_mean = vertical
             out |= {"test": "strip_slope", "slope_angle_deg": math.degrees(angle),
                     "wall_friction": mu, "xi": xi}
-            h_first = rec["mean"][i_first] / width if i_first is not None else None
+            h_first = raw["mean"][i_first] / width if i_first is not None else None
             out["first_break_horizontal_N_per_m"] = h_first
             out["peak_horizontal_N_per_m"] = None  # set below, at the vertical peak
         i_peak = first_failure_peak(rec["t"], vertical_mean, t_first)
         out["strip_width_m"] = width
-        out["first_break_vertical_N_per_m"] = vertical[i_first] if i_first is not None else None
+        # unsmoothed, as the first break's load is read
+        vertical_raw = ([abs(v) / width for v in raw["mean"]] if kind == "rod"
+                        else [-v / width for v in raw["fz"]])
+        out["first_break_vertical_N_per_m"] = vertical_raw[i_first] if i_first is not None else None
         out["peak_vertical_N_per_m"] = vertical_mean[i_peak]
         out["peak_time_s"] = rec["t"][i_peak]
         if xi is not None:
             out["peak_horizontal_N_per_m"] = rec["mean"][i_peak] / width
-        if xi is not None and i_first is not None and vertical[i_first] > 0.0:
-            out["first_break_h_over_v"] = out["first_break_horizontal_N_per_m"] / vertical[i_first]
+        if xi is not None and i_first is not None and vertical_raw[i_first] > 0.0:
+            out["first_break_h_over_v"] = out["first_break_horizontal_N_per_m"] / vertical_raw[i_first]
         out["first_break_sigma_Pa"] = (
             out["first_break_vertical_N_per_m"] / vb_per_sigma if i_first is not None else None
         )

@@ -7,7 +7,7 @@
 # Each test goes into OUT/TEST (an `icedem ensemble` folder); OUT/table.md and OUT/results.json
 # hold the results. --set applies to every test; --constant-bonds gives every bond the same
 # strength (the scenarios' Weibull scatter removed; the bond strength then comes from the fit of
-# identical bonds), through copies of the scenarios in OUT/scenarios/.
+# identical bonds, their three-point fit), through copies of the scenarios in OUT/scenarios/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 icedem=${ICEDEM:-$root/build/release/icedem}
@@ -33,7 +33,7 @@ for t in $tests; do
   if [ "$constant" = 1 ]; then
     mkdir -p "$out/scenarios"
     sed -e 's/^strength_distribution = "weibull"/strength_distribution = "constant"/' \
-        -e '/^weibull_modulus = /d' "$scenario" > "$out/scenarios/${file[$t]}.toml"
+        -e '/^weibull_modulus = /d' -e '/^calibration = /d' "$scenario" > "$out/scenarios/${file[$t]}.toml"
     scenario=$out/scenarios/${file[$t]}.toml
   fi
   "$icedem" ensemble "$scenario" --runs "$runs" --jobs "$jobs" \

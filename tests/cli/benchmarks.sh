@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The virtual tests of scenarios/benchmarks/: bad input gets file, line, key and exit 2; each test
-# (at D = h, seed 1, the strips 1.5 m long, 4.5 s) gives the strength it gave when it was measured
+# (at D = h, seed 1, the strips 1.5 m long, 6.5 s) gives the strength it gave when it was measured
 # (docs/journal/validation-journal.md, "Strength by test"), within 10 %, so that a change of the
 # sheet's strength is caught; the analysis refuses what is not a benchmark.
 # usage: benchmarks.sh ICEDEM PYTHON SOURCE_DIR WORKDIR [TEST...]   (TEST: bad_input edge slope cantilever)
@@ -34,10 +34,10 @@ for t in $tests; do
         check "$bench/cantilever.toml" --set ice.length=1.4 --set ice.cantilever_length=1.4
       sed -e 's/^cantilever_length = 0.3203 .*/cantilever_length = 1.5/' "$bench/cantilever.toml" \
         > "$work/long.toml"
-      expect "long.toml:21: key 'ice.cantilever_length': 1.5 m leaves no root: the beam must be shorter than the sheet" \
+      expect "long.toml:24: key 'ice.cantilever_length': 1.5 m leaves no root: the beam must be shorter than the sheet" \
         check "$work/long.toml"
       sed -e '/^cantilever_width = /d' "$bench/cantilever.toml" > "$work/nowidth.toml"
-      expect "nowidth.toml:21: key 'ice.cantilever_length': a cantilever beam needs ice.cantilever_width too" \
+      expect "nowidth.toml:24: key 'ice.cantilever_length': a cantilever beam needs ice.cantilever_width too" \
         check "$work/nowidth.toml"
       expect "key 'ice.cantilever_width': 0.99 m is not narrower than the sheet" \
         check "$bench/cantilever.toml" --set ice.cantilever_width=0.99
@@ -45,6 +45,8 @@ for t in $tests; do
         "$bench/cantilever.toml" > "$work/miss.toml"
       expect "miss.toml:[0-9]+: key 'structure.position': the rod misses the cantilever beam: its axis lies at x = 0.5 m" \
         check "$work/miss.toml"
+      expect "key 'boundary.x_min': the cantilever beam's tip is the x_min edge: it must be \"free\"" \
+        check "$bench/cantilever.toml" --set boundary.x_min=roller
       expect "key 'structure.axis': must not be the zero vector" \
         check "$bench/strip-edge-load.toml" --set 'structure.axis=[0, 0, 0]'
       sed -e '/^position = /d' "$bench/strip-edge-load.toml" > "$work/noposition.toml"
@@ -68,13 +70,14 @@ for t in $tests; do
       ;;
     edge | slope | cantilever)
       case $t in
-        # measured at b8cf697 (first break, peak [Pa]); the peaks come 3.5-3.7 s into the runs
-        edge) scenario=strip-edge-load; geometry=(--set ice.length=1.5); first=21951; peak=27200 ;;
-        slope) scenario=strip-slope; geometry=(--set ice.length=1.5); first=22396; peak=24988 ;;
-        cantilever) scenario=cantilever; geometry=(); first=33630; peak=42963 ;;
+        # measured with the cantilever calibration, 2026-12-24 (first break, peak [Pa]); the
+        # peaks come 4.3-4.9 s into the runs
+        edge) scenario=strip-edge-load; geometry=(--set ice.length=1.5); first=33086; peak=37419 ;;
+        slope) scenario=strip-slope; geometry=(--set ice.length=1.5); first=32428; peak=34788 ;;
+        cantilever) scenario=cantilever; geometry=(); first=53996; peak=55122 ;;
       esac
       "$icedem" run "$bench/$scenario.toml" --out "$work/$t" --quiet --set run.seed=1 \
-        --set output.snapshot_interval=0 --set run.duration=4.5 "${geometry[@]}" >/dev/null ||
+        --set output.snapshot_interval=0 --set run.duration=6.5 "${geometry[@]}" >/dev/null ||
         { fail "icedem run $scenario"; continue; }
       "$python" "$tool" "$work/$t" || { fail "benchmark_strength.py $t"; continue; }
       # a fracture's last bits depend on the build's instruction set (fused multiply-adds), and

@@ -131,7 +131,7 @@ diameter = 0.03
 axis = [0.0, 1.0, 0.0]
 position = [0.015, 0.0, 0.05]
 [boundary]
-x_min = "held"
+x_min = "free"  # a cantilever beam's tip (ice.cantilever_length) is free
 x_max = "free"
 y_min = "free"
 y_max = "held"

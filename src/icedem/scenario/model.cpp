@@ -82,16 +82,21 @@ SheetSpec sheet_spec(const Scenario& s) {
 }
 
 // Leaves out of the sheet the particles for which `drop(p)` holds (with their bonds), keeping the
-// others in order; the sheet's layers keep one pattern, so a column is dropped whole or not at
-// all when `drop` depends on the plan position only. Ids become the new indices.
+// others in order. `drop` is asked of the particle's column (its layer-0 particle), so a column is
+// dropped whole or not at all, and every layer keeps the same pattern (a jitter drawn per layer
+// does not split a column). Ids become the new indices; the plane's triangulation edges (used
+// only to bond the sheet) are cleared.
 template <typename Drop>
 void leave_out(ParticleStore& ps, BondStore& bonds, SheetInfo& sheet, Drop drop) {
   ParticleStore kept;
   std::vector<std::uint32_t> index(ps.size(), UINT32_MAX);
   std::vector<double> cells;
   std::uint32_t per_layer = 0;
+  const auto column = [&](std::uint32_t p) {
+    return sheet.first + (p - sheet.first) % std::max<std::uint32_t>(1, sheet.per_layer);
+  };
   for (std::uint32_t p = 0; p < ps.size(); ++p) {
-    if (p >= sheet.first && p < sheet.first + sheet.count && drop(p)) continue;
+    if (p >= sheet.first && p < sheet.first + sheet.count && drop(column(p))) continue;
     const std::uint32_t k = kept.add(ps.x[p], ps.r[p], 1.0);
     kept.set_mass(k, ps.m[p], ps.inertia(p));
     kept.cell_area[k] = ps.cell_area[p];
@@ -113,6 +118,8 @@ void leave_out(ParticleStore& ps, BondStore& bonds, SheetInfo& sheet, Drop drop)
   sheet.count = static_cast<std::uint32_t>(cells.size());
   sheet.per_layer = per_layer;
   sheet.cell_area = std::move(cells);
+  sheet.plane_i.clear();
+  sheet.plane_j.clear();
   ps = std::move(kept);
   bonds = std::move(kept_bonds);
 }

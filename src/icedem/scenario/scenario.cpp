@@ -108,6 +108,15 @@ void check_cantilever(Reader& r, Target& t) {
   }
 }
 
+// A cantilever beam's tip is the x_min edge (read after [ice]).
+void check_x_min(Reader& r, Target& t) {
+  if (t.s->ice.cantilever_length > 0.0 && t.s->boundary.x_min != EdgeBoundary::free) {
+    throw r.error("boundary.x_min",
+                  "the cantilever beam's tip is the x_min edge: it must be \"free\" (a roller or "
+                  "a hold there would clamp the tip)");
+  }
+}
+
 void check_calibration(Reader& r, Target& t) {
   IceScenario& ice = t.s->ice;
   if (!ice.calibration.empty() && !ice.flexural_strength) {
@@ -409,6 +418,7 @@ const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
     {"ice.calibration", check_calibration},
     {"ice.cantilever_width", check_cantilever},
+    {"boundary.x_min", check_x_min},
     {"bending.span", check_span},
     {"bending.orientation_deg", check_orientation},
     {"bond.strength", check_bond_strength},
