@@ -181,10 +181,15 @@ add_output_test(cli.report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.s
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-report ${ICEDEM_PLOT_PYTHON})
 # the virtual tests of scenarios/benchmarks/ (floating strips and the in-situ cantilever): bad
-# input, and each test's strength at D = h, one seed, against its measured value
-add_output_test(cli.benchmarks "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/benchmarks.sh
+# input, and each test's strength at D = h, one seed, against its measured value (three runs of
+# about a minute each at release speed: label "benchmark", which the ASan preset leaves out)
+add_output_test(cli.benchmarks_bad_input "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/benchmarks.sh
          $<TARGET_FILE:icedem> ${ICEDEM_TOML_PYTHON} ${PROJECT_SOURCE_DIR}
-         ${CMAKE_CURRENT_BINARY_DIR}/cli-benchmarks)
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-benchmarks-input bad_input)
+add_output_test(cli.benchmarks_strength "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/benchmarks.sh
+         $<TARGET_FILE:icedem> ${ICEDEM_TOML_PYTHON} ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-benchmarks edge slope cantilever)
+set_tests_properties(cli.benchmarks_strength PROPERTIES LABELS benchmark)
 add_output_test(cli.ensemble_help "--resume" icedem ensemble --help)
 # `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
 add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
