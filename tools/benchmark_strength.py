@@ -153,7 +153,6 @@ def analyse(folder: Path) -> dict:
     # about it would hold the load after the break, one before it a lower load in a fast test)
     before = [i for i, t in enumerate(rec["t"]) if t < t_first]
     i_first = before[-1] if before else None
-    i_peak = first_failure_peak(rec["t"], rec["mean"], t_first)
     out: dict = {
         "folder": str(folder),
         "seed": summary["seed"],
@@ -192,6 +191,7 @@ def analyse(folder: Path) -> dict:
         arm = length - st["position"][0]
         down = st["direction"][2] < 0.0
         per = 6.0 * arm / (b * h * h)  # sigma_f per newton of tip load
+        i_peak = first_failure_peak(rec["t"], rec["mean"], t_first)
         out |= {
             "test": "cantilever_down" if down else "cantilever_up",
             "beam_length_m": length,
@@ -211,9 +211,15 @@ def analyse(folder: Path) -> dict:
         # the strip's modelled width (a lattice's rows x their pitch; a random sheet's own)
         width = summary.get("modelled_width_m", ice["width"])
         vb_per_sigma = h * h * beta / 1.934  # V_b / sigma_f [m]
+        # the vertical edge load per unit width: the rod's ice load, or the force the ice presses
+        # the slope down with (either record: smoothed for the peak, as recorded for the break)
+        def vertical_of(series: dict) -> list[float]:
+            if kind == "rod":
+                return [abs(v) / width for v in series["mean"]]
+            return [-v / width for v in series["fz"]]
+
+        vertical, vertical_raw = vertical_of(rec), vertical_of(raw)
         if kind == "rod":
-            vertical = [abs(v) / width for v in rec["mean"]]
-            vertical_mean = vertical
             out["test"] = "strip_edge_load"
             xi = None
         else:
@@ -226,20 +232,15 @@ def analyse(folder: Path) -> dict:
                     "of an upward-breaking slope is tested for 5 to 85 degrees")
             mu = sc["wall_contact"]["friction"]
             xi = (math.sin(angle) + mu * math.cos(angle)) / (math.cos(angle) - mu * math.sin(angle))
-            vertical = [-v / width for v in rec["fz"]]
-            vertical_mean = vertical
             out |= {"test": "strip_slope", "slope_angle_deg": math.degrees(angle),
                     "wall_friction": mu, "xi": xi}
             h_first = raw["mean"][i_first] / width if i_first is not None else None
             out["first_break_horizontal_N_per_m"] = h_first
             out["peak_horizontal_N_per_m"] = None  # set below, at the vertical peak
-        i_peak = first_failure_peak(rec["t"], vertical_mean, t_first)
+        i_peak = first_failure_peak(rec["t"], vertical, t_first)
         out["strip_width_m"] = width
-        # unsmoothed, as the first break's load is read
-        vertical_raw = ([abs(v) / width for v in raw["mean"]] if kind == "rod"
-                        else [-v / width for v in raw["fz"]])
         out["first_break_vertical_N_per_m"] = vertical_raw[i_first] if i_first is not None else None
-        out["peak_vertical_N_per_m"] = vertical_mean[i_peak]
+        out["peak_vertical_N_per_m"] = vertical[i_peak]
         out["peak_time_s"] = rec["t"][i_peak]
         if xi is not None:
             out["peak_horizontal_N_per_m"] = rec["mean"][i_peak] / width

@@ -68,16 +68,16 @@ double pooled_spread(const std::vector<double>& x, const std::vector<double>& y)
 const std::vector<StrengthFit>& builtin_strength_fits();
 // The default sweep's (square packing, identical bonds).
 const StrengthFit& builtin_strength_fit();
-// The built-in fit made for this packing, size dispersion and bond-strength scatter ("constant"
-// with shape 0, "weibull" with its modulus, "normal" with its CV) whose bending tests' range of
-// D/h holds diameter_ratio; where none does, the first made for these settings (whose range the
-// caller then reports); nullptr where none is made for them.
 // The prefix of ice.calibration that names a built-in fit by its file name instead of a file:
 // "built-in:fit-random-weibull5-cantilever.json".
 inline constexpr std::string_view builtin_fit_prefix = "built-in:";
 // The built-in fit made from data/calibration/NAME, or nullptr when none is.
 const StrengthFit* find_builtin_fit_file(std::string_view name);
 
+// The built-in fit made for this packing, size dispersion and bond-strength scatter ("constant"
+// with shape 0, "weibull" with its modulus, "normal" with its CV) whose bending tests' range of
+// D/h holds diameter_ratio; where none does, the first made for these settings (whose range the
+// caller then reports); nullptr where none is made for them.
 const StrengthFit* find_builtin_fit(std::string_view packing, double size_dispersion,
                                     std::string_view distribution, double shape,
                                     double diameter_ratio);

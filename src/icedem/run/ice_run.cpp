@@ -340,13 +340,13 @@ void IceRun::write_summary(const std::string& status, const std::string& message
   j["particles"] = sim().particles.size();
   j["layers"] = model_.sheet.layers;
   j["modelled_thickness_m"] = model_.modelled_thickness;
-  // the sheet's plate rigidity and characteristic length where they are known (lattice theory or
-  // measured), for the closed forms of the benchmarks (tools/benchmark_strength.py)
   {  // the rectangle the sheet's cells tile
     const auto [length, width] = sheet_extent(model_.sheet, scenario_.ice.particle_diameter);
     j["modelled_length_m"] = length;
     j["modelled_width_m"] = width;
   }
+  // the sheet's plate rigidity and characteristic length where they are known (lattice theory or
+  // measured), for the closed forms of the benchmarks (tools/benchmark_strength.py)
   if (model_.plate_rigidity) j["plate_rigidity_N_m"] = *model_.plate_rigidity;
   if (model_.characteristic_length) j["characteristic_length_m"] = *model_.characteristic_length;
   j["bonds"] = sim().bonds.size();
