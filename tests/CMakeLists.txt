@@ -293,6 +293,13 @@ add_test(NAME validation.calibration_sweep
                  ${PROJECT_SOURCE_DIR}/data/calibration/fit.json)
 set_tests_properties(validation.calibration_sweep PROPERTIES LABELS slow TIMEOUT 5400)
 
+# the closed forms of the tools (tools/benchmark_strength.py: the beam-column on a foundation
+# against a finite-difference solution), with numpy and pytest from Debian's interpreter
+find_python_with(ICEDEM_PYTEST_PYTHON "import pytest, numpy" "pytest and numpy (python3-pytest, python3-numpy)")
+add_test(NAME tools.benchmark_strength
+         COMMAND ${ICEDEM_PYTEST_PYTHON} -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_benchmark_strength.py)
+
 # the Python module (python/): its pytest suites, one CTest test per file, with the package of
 # this build first on the path and the command-line program to compare with
 if(ICEDEM_PYTHON)

@@ -13,7 +13,11 @@ one like them). The test is told from the run's structure:
   V = sigma_f h^2 beta / 1.934, pi / (4 beta) from the edge, beta = (rho_w g / (4 D_p))^(1/4);
 - a plane: the strip pushed onto a slope of angle a (from the plane's normal) with wall friction
   mu; the vertical edge load is V as above and the horizontal one H = xi V,
-  xi = (sin a + mu cos a) / (cos a - mu sin a) (Croasdale 1980).
+  xi = (sin a + mu cos a) / (cos a - mu sin a) (Croasdale 1980). H also compresses the strip:
+  as a beam-column on the foundation, D_p w'''' + H w'' + k w = 0 (Hetenyi 1946), its largest
+  moment exceeds the end load's alone (beam_column_moment); the slope's loads are also given as
+  the sigma_f of that closed form (keys *_beam_column_*), with the horizontal load through the
+  mid-plane (a one-layer sheet's edge spheres take the slope's push through their centres).
 
 Each test gives the load just before the first bond broke (the last row of the record before
 it, as recorded) and the peak, the largest load before the crack ran through (the load fell
@@ -29,6 +33,7 @@ Exit code 2 for a folder that is not a finished run of such a test.
 from __future__ import annotations
 
 import argparse
+import cmath
 import csv
 import json
 import math
@@ -108,6 +113,40 @@ def load_breaks(folder: Path) -> list[dict[str, float]]:
             {"t": float(r["time_s"]), "x": float(r["x_m"]), "y": float(r["y_m"])}
             for r in csv.DictReader(f)
         ]
+
+
+def beam_column_moment(v: float, n: float, m0: float, dp: float, k: float,
+                       points: int = 4000) -> tuple[float, float]:
+    """The largest moment per unit width [N m / m] of a semi-infinite beam of rigidity dp on a
+    Winkler foundation of modulus k, loaded at its free end x = 0 by a transverse force v per unit
+    width, an axial compression n and an end moment m0, and where it lies [m]:
+    dp w'''' + n w'' + k w = 0 for x >= 0, with dp w''(0) = m0 and dp w'''(0) + n w'(0) = v
+    (m0 counted positive where it bends the beam as v does). Below the buckling load
+    n < 2 sqrt(k dp) the solution decays as exp(r x), r the two roots of dp r^4 + n r^2 + k = 0
+    with a negative real part; n = 0 and m0 = 0 give Hetenyi's 0.3224 v / beta at pi / (4 beta)."""
+    n_cr = 2.0 * math.sqrt(k * dp)
+    if not 0.0 <= n < n_cr:
+        raise BenchmarkError(f"an axial load of {n:.4g} N/m is outside 0 to the sheet's buckling "
+                             f"load {n_cr:.4g} N/m: no decaying beam-column solution")
+    roots = []
+    for sign in (1.0, -1.0):  # r^2 = (-n +- sqrt(n^2 - 4 dp k)) / (2 dp), complex below n_cr
+        r = cmath.sqrt((-n + sign * cmath.sqrt(n * n - 4.0 * dp * k)) / (2.0 * dp))
+        roots.append(r if r.real < 0.0 else -r)
+    r1, r2 = roots
+    # dp (c1 r1^2 + c2 r2^2) = m0 and dp (c1 r1^3 + c2 r2^3) + n (c1 r1 + c2 r2) = v
+    a11, a12 = dp * r1**2, dp * r2**2
+    a21, a22 = dp * r1**3 + n * r1, dp * r2**3 + n * r2
+    det = a11 * a22 - a12 * a21
+    c1 = (m0 * a22 - a12 * v) / det
+    c2 = (a11 * v - a21 * m0) / det
+    beta = (k / (4.0 * dp)) ** 0.25
+    best, where = -math.inf, 0.0
+    for i in range(points + 1):
+        x = 4.0 / beta * i / points  # the moment has decayed to 2 % by 4 / beta
+        m = (dp * (c1 * r1**2 * cmath.exp(r1 * x) + c2 * r2**2 * cmath.exp(r2 * x))).real
+        if m > best:
+            best, where = m, x
+    return best, where
 
 
 def median(values: list[float]) -> float:
@@ -250,6 +289,24 @@ def analyse(folder: Path) -> dict:
             out["first_break_vertical_N_per_m"] / vb_per_sigma if i_first is not None else None
         )
         out["peak_sigma_Pa"] = out["peak_vertical_N_per_m"] / vb_per_sigma
+        if xi is not None:
+            # the same loads through the beam-column closed form, the measured H compressing
+            def column_sigma(v: float, hz: float) -> float:
+                return 6.0 * beam_column_moment(v, hz, 0.0, dp, k)[0] / (h * h)
+
+            out["peak_sigma_beam_column_Pa"] = column_sigma(
+                out["peak_vertical_N_per_m"], out["peak_horizontal_N_per_m"])
+            if h_first is not None:
+                out["first_break_sigma_beam_column_Pa"] = column_sigma(
+                    out["first_break_vertical_N_per_m"], h_first)
+            if target:
+                # the vertical load at which the moment reaches sigma_f h^2 / 6 with H = xi V
+                # (the moment grows faster than V: bisection below the end load's V_b)
+                lo, hi = 0.0, target * vb_per_sigma
+                for _ in range(50):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (mid, hi) if column_sigma(mid, xi * mid) < target else (lo, mid)
+                out["theory_beam_column_vertical_N_per_m"] = 0.5 * (lo + hi)
         crack = crack_breaks(breaks, out["peak_time_s"])
         out["first_break_from_edge_m"] = breaks[0]["x"] if breaks else None
         out["crack_from_edge_m"] = median([c["x"] for c in crack]) if crack else None
@@ -266,7 +323,8 @@ def analyse(folder: Path) -> dict:
     else:
         raise BenchmarkError(f"{folder}: structure kind '{kind}' is not a benchmark's (rod, plane)")
     if target:
-        for key in ("first_break_sigma_Pa", "peak_sigma_Pa"):
+        for key in ("first_break_sigma_Pa", "peak_sigma_Pa", "first_break_sigma_beam_column_Pa",
+                    "peak_sigma_beam_column_Pa"):
             if out.get(key) is not None:
                 out[key.replace("_Pa", "_over_target")] = out[key] / target
     return out
@@ -299,6 +357,8 @@ def line(r: dict) -> str:
 TABLE_ROWS = [
     ("first_break_sigma_over_target", "first break, sigma_f / target"),
     ("peak_sigma_over_target", "peak, sigma_f / target"),
+    ("first_break_sigma_beam_column_over_target", "first break, beam-column sigma_f / target"),
+    ("peak_sigma_beam_column_over_target", "peak, beam-column sigma_f / target"),
     ("first_break_sigma_Pa", "first break, sigma_f [kPa]"),
     ("peak_sigma_Pa", "peak, sigma_f [kPa]"),
     ("crack_from_edge_m", "crack from the edge [m]"),
