@@ -157,7 +157,10 @@ def median(values: list[float]) -> float:
     return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
 
 
-def analyse(folder: Path) -> dict:
+def analyse(folder: Path, cut_strip: bool = False) -> dict:
+    """cut_strip: a rod test whose sheet has a cantilever cut is a floating strip cut from a
+    larger sheet (ice.cantilever_length and _width its length and width), lifted at its free
+    edge, not a cantilever."""
     folder = Path(folder)
     for f in ("scenario.resolved.toml", "summary.json", "forces.csv", "breaks.csv"):
         if not (folder / f).is_file():
@@ -223,7 +226,10 @@ def analyse(folder: Path) -> dict:
         ),
     }
     kind = st["kind"]
-    cantilever = ice.get("cantilever_length", 0.0) > 0.0
+    cantilever = ice.get("cantilever_length", 0.0) > 0.0 and not cut_strip
+    if cut_strip and not ice.get("cantilever_length", 0.0) > 0.0:
+        raise BenchmarkError(f"{folder}: --cut-strip needs a sheet with ice.cantilever_length (the "
+                             "strip cut from it)")
     if kind == "rod" and cantilever:
         length = ice["cantilever_length"]
         b = ice["cantilever_width"]
@@ -248,7 +254,7 @@ def analyse(folder: Path) -> dict:
         out["closed_form"] = "sigma_f = 6 P L / (b h^2); the largest moment at the root"
     elif kind in ("rod", "plane"):
         # the strip's modelled width (a lattice's rows x their pitch; a random sheet's own)
-        width = summary.get("modelled_width_m", ice["width"])
+        width = ice["cantilever_width"] if cut_strip else summary.get("modelled_width_m", ice["width"])
         vb_per_sigma = h * h * beta / 1.934  # V_b / sigma_f [m]
         # the vertical edge load per unit width: the rod's ice load, or the force the ice presses
         # the slope down with (either record: smoothed for the peak, as recorded for the break)
@@ -259,7 +265,7 @@ def analyse(folder: Path) -> dict:
 
         vertical, vertical_raw = vertical_of(rec), vertical_of(raw)
         if kind == "rod":
-            out["test"] = "strip_edge_load"
+            out["test"] = "strip_edge_load_cut" if cut_strip else "strip_edge_load"
             xi = None
         else:
             n = st["normal"]
@@ -446,6 +452,9 @@ def cantilever_fit(results: list[dict], reference_bond_strength: float = 0.6e6) 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("folders", nargs="+", type=Path)
+    ap.add_argument("--cut-strip", action="store_true",
+                    help="the rod tests' sheets with a cantilever cut are strips cut from a larger "
+                         "sheet, lifted at their free edge (the strip's closed form)")
     ap.add_argument("--json", type=Path, help="also write every result into this file (a list)")
     ap.add_argument("--fit", type=Path,
                     help="also write a calibration fit (fit.json, for ice.calibration) from the "
@@ -456,7 +465,7 @@ def main(argv: list[str] | None = None) -> int:
     results = []
     try:
         for folder in args.folders:
-            r = analyse(folder)
+            r = analyse(folder, cut_strip=args.cut_strip)
             (folder / "benchmark.json").write_text(json.dumps(r, indent=2) + "\n")
             print(line(r))
             results.append(r)
