@@ -1,8 +1,9 @@
 """The validation target of issue 31: one flexural strength whatever the test. Reads the
 results.json of `tools/strength_by_test.sh` (the floating strips and the in-situ cantilever,
 8 seeds each) and asks that each test's mean peak, as a sigma_f equivalent, lie within 10 % of
-the sheet's target flexural strength (the closed forms: Hetenyi's, Croasdale's, 6 P L / (b h^2)),
-and so within about 10 % of one another. Prints each test's mean with its 95 % interval.
+the sheet's target flexural strength (the closed forms: Hetenyi's, for the slope the beam-column
+on the foundation that the horizontal load compresses, 6 P L / (b h^2); docs/models.md), and so
+within about 10 % of one another. Prints each test's mean with its 95 % interval.
 usage: check_strength_by_test.py RESULTS_JSON; exits 0 when every test meets it, 1 otherwise"""
 import json
 import math
@@ -13,7 +14,10 @@ TOLERANCE = 0.10
 results = json.load(open(sys.argv[1], encoding="utf-8"))
 groups = {}
 for r in results:
-    groups.setdefault(r["test"], []).append(r["peak_sigma_over_target"])
+    # a slope's strip is also compressed by the horizontal load: its closed form is the
+    # beam-column's (Croasdale's leaves the compression out; benchmark.json gives both)
+    key = "peak_sigma_beam_column_over_target" if r["test"] == "strip_slope" else "peak_sigma_over_target"
+    groups.setdefault(r["test"], []).append(r[key])
 ok = bool(groups)
 for test, values in sorted(groups.items()):
     n = len(values)
