@@ -164,8 +164,23 @@ add_executable(icedem
   apps/icedem/cmd_calibrate.cpp
   apps/icedem/cmd_schema.cpp
   apps/icedem/cmd_ensemble.cpp
+  apps/icedem/mpi_world.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
+# MPI (OpenMPI from Debian, libopenmpi-dev): only the command line links it, for the ranks of an
+# ensemble (apps/icedem/mpi_world.hpp); the library and a run without mpirun know nothing of it
+option(ICEDEM_MPI "Build the command line with MPI where it is found" ON)
+if(ICEDEM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(ICEDEM_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(icedem PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(icedem PRIVATE ICEDEM_HAVE_MPI=1)
+  message(STATUS "icedem: MPI ${MPI_CXX_VERSION} (mpirun -np N icedem ensemble ...)")
+else()
+  message(STATUS "icedem: without MPI (install libopenmpi-dev for mpirun -np N icedem ensemble)")
+endif()
+set(ICEDEM_WITH_MPI ${MPI_CXX_FOUND} CACHE INTERNAL "icedem is linked with MPI")
 
 if(ICEDEM_PYTHON)
   add_subdirectory(python)

@@ -2,14 +2,18 @@
 // progress line as each run starts and ends, the statistics across them at the end.
 #include <fmt/format.h>
 
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/run/ensemble.hpp"
 #include "icedem/run/ice_run.hpp"
+#include "mpi_world.hpp"
 
 namespace icedem::cli {
 
@@ -47,6 +51,17 @@ std::string progress_text(const EnsembleProgress& p) {
                      duration_text(eta));
 }
 
+// What the command prints at its end, and its exit code (rank 0's, over several ranks).
+int ensemble_exit_code(const Ensemble& e, int sig, const fs::path& out);
+
+// Over several ranks: if any rank failed (the same input fails on every rank, a folder only on
+// rank 0), each rethrows its own error and the others stop quietly with the same exit code.
+void agree_or_throw(const std::exception_ptr& error) {
+  if (mpi_max(error ? 1 : 0) == 0) return;
+  if (error) std::rethrow_exception(error);
+  throw OtherRankFailed{};
+}
+
 int run_ensemble_command(EnsembleOpts& o) {
   if (o.ensemble.resume && o.out.empty() && o.ensemble.scenario.empty()) {
     throw InputError("", 0, "--resume", "needs --out DIR, the ensemble to continue");
@@ -59,12 +74,36 @@ int run_ensemble_command(EnsembleOpts& o) {
   const fs::path out = !o.out.empty()
                            ? fs::path(o.out)
                            : fs::path(fs::path(o.ensemble.scenario).stem().string() + "-ensemble");
-  Ensemble e = plan_ensemble(o.ensemble, out);
-  prepare_ensemble_folder(e, o.ensemble.force);
-  if (!o.quiet) {
+  // over several MPI ranks each plans the same ensemble and runs its share of the runs (run k
+  // on rank k mod ranks); rank 0 alone prepares the folder and writes the statistics, which
+  // depend on the runs' files only, so that they are those of one process
+  const MpiWorld& world = mpi_world();
+  o.ensemble.rank = world.rank;
+  o.ensemble.ranks = world.size;
+  o.ensemble.ranks_here = world.size_here;
+  std::optional<Ensemble> planned;
+  std::exception_ptr error;
+  try {
+    planned.emplace(plan_ensemble(o.ensemble, out));
+  } catch (...) {
+    error = std::current_exception();
+  }
+  agree_or_throw(error);
+  Ensemble& e = *planned;
+  if (world.rank == 0) {
+    try {
+      prepare_ensemble_folder(e, o.ensemble.force);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  agree_or_throw(error);
+  const bool speak = world.rank == 0;
+  if (!o.quiet && speak) {
     std::cerr << fmt::format(
-        "ensemble of {} run(s) of {}, {} at a time{}, into {}\n", e.runs.size(), e.scenario_file,
-        e.jobs, e.threads_per_run > 0 ? fmt::format(" ({} thread(s) each)", e.threads_per_run) : "",
+        "ensemble of {} run(s) of {}, {} at a time{}{}, into {}\n", e.runs.size(), e.scenario_file,
+        e.jobs, world.size > 1 ? fmt::format(" on each of {} MPI ranks", world.size) : "",
+        e.threads_per_run > 0 ? fmt::format(" ({} thread(s) each)", e.threads_per_run) : "",
         out.string());
   }
   std::function<void(const EnsembleProgress&)> progress;
@@ -74,6 +113,32 @@ int run_ensemble_command(EnsembleOpts& o) {
     const StopOnSignals signals;
     sig = run_ensemble(e, progress, [] { return StopOnSignals::signal(); });
   }
+  if (world.size > 1) {
+    // every rank has finished its runs: rank 0 learns which failed without a summary (to start
+    // or to resume) and writes the statistics of all
+    nlohmann::json failed = nlohmann::json::array();
+    for (std::size_t k = 0; k < e.runs.size(); ++k) {
+      if (e.runs[k].state == EnsembleRunState::failed) failed.push_back({k, e.runs[k].message});
+    }
+    sig = mpi_max(sig);
+    const std::vector<std::string> all = mpi_gather(failed.dump());
+    if (speak) {
+      for (const std::string& text : all) {
+        for (const nlohmann::json& f : nlohmann::json::parse(text)) {
+          EnsembleRun& r = e.runs.at(f.at(0).get<std::size_t>());
+          r.state = EnsembleRunState::failed;
+          r.message = f.at(1).get<std::string>();
+        }
+      }
+      write_ensemble_statistics(e);
+    }
+  }
+  if (!speak) return mpi_broadcast(0);
+  const int code = ensemble_exit_code(e, sig, out);
+  return mpi_broadcast(code);
+}
+
+int ensemble_exit_code(const Ensemble& e, int sig, const fs::path& out) {
   std::cout << ensemble_result_text(e) << "\n";
   if (sig != 0) {
     std::cerr << fmt::format(

@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "icedem/analysis/load_analysis.hpp"
@@ -282,10 +283,20 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
   }
   // the geometry of the first run is built once before anything runs or the folder is touched
   if (!o.resume) (void)build_model(e.runs.front().scenario);
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  e.jobs = std::max(1, std::min(o.jobs > 0 ? o.jobs : cores, static_cast<int>(e.runs.size())));
-  // several runs at once share the cores (unless the scenario sets run.threads itself)
-  e.threads_per_run = e.jobs > 1 ? std::max(1, cores / e.jobs) : 0;
+  if (o.ranks < 1 || o.rank < 0 || o.rank >= o.ranks || o.ranks_here < 1) {
+    throw std::invalid_argument("plan_ensemble: rank outside 0 to ranks - 1");
+  }
+  e.rank = o.rank;
+  e.ranks = o.ranks;
+  // the ranks on this machine share its cores
+  const int cores = std::max(
+      1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / o.ranks_here);
+  const int planned = static_cast<int>(e.runs.size());
+  const int mine = planned > e.rank ? (planned - e.rank + e.ranks - 1) / e.ranks : 0;  // runs
+  e.jobs = std::max(1, std::min(o.jobs > 0 ? o.jobs : cores, mine));
+  // several runs at once share the cores (unless the scenario sets run.threads itself), as do
+  // several ranks on one machine
+  e.threads_per_run = e.jobs > 1 ? std::max(1, cores / e.jobs) : (o.ranks_here > 1 ? cores : 0);
   e.run_progress_every = e.runs.front().scenario.output.progress_interval * e.jobs;
   return e;
 }
@@ -326,6 +337,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
                  const std::function<int()>& stop) {
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    if (k % static_cast<std::size_t>(e.ranks) != static_cast<std::size_t>(e.rank)) continue;
     const EnsembleRun& r = e.runs[k];
     if (r.state == EnsembleRunState::pending || r.state == EnsembleRunState::interrupted) {
       todo.push_back(k);
@@ -404,7 +416,7 @@ int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>
     pool.emplace_back(worker);
   }
   for (std::thread& t : pool) t.join();
-  write_ensemble_statistics(e);
+  if (e.ranks == 1) write_ensemble_statistics(e);
   return stopped.load();
 }
 

@@ -26,6 +26,9 @@ struct EnsembleOptions {
   std::vector<std::int64_t> seeds;  // the seeds, instead of 1..N
   int jobs = 0;                     // runs at a time; 0: the number of cores
   bool resume = false, force = false;
+  // over several processes (MPI ranks): this one's rank of `ranks`, `ranks_here` of them on
+  // this machine sharing its cores; run k of the plan is run by rank k mod ranks
+  int rank = 0, ranks = 1, ranks_here = 1;
 };
 
 // The statistics of one run that the ensemble summarises, read from its analysis.json and
@@ -61,6 +64,7 @@ struct Ensemble {
   std::vector<std::string> sets;
   int jobs = 1;
   int threads_per_run = 0;  // OpenMP threads of each run (0: the scenario's)
+  int rank = 0, ranks = 1;  // this process runs the runs k with k mod ranks = rank
   // wall-clock time between a run's progress reports: output.progress_interval x jobs, so that
   // the lines come as often as those of one icedem run [s]
   double run_progress_every = 2.0;
@@ -91,12 +95,14 @@ struct EnsembleProgress {
   const RunProgress* step = nullptr;
 };
 
-// Runs (or resumes) the runs not yet finished, `jobs` at a time, each analysed when it ends;
+// Runs (or resumes) the runs not yet finished (this rank's share of them), `jobs` at a time,
+// each analysed when it ends;
 // `progress` is called as a run starts and ends and, while it steps, every run_progress_every
 // (from the worker threads, one at a time); `stop`
 // (nonzero: the signal) is asked after every step of every run and stops them all with their
-// checkpoints. Then writes the ensemble's statistics (write_ensemble_statistics). Returns the
-// signal that stopped it (0: not stopped).
+// checkpoints. Then writes the ensemble's statistics (write_ensemble_statistics; over several
+// ranks the caller does, on one rank, once every rank has finished). Returns the signal that
+// stopped it (0: not stopped).
 int run_ensemble(Ensemble& e, const std::function<void(const EnsembleProgress&)>& progress,
                  const std::function<int()>& stop);
 
