@@ -527,6 +527,28 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("values"), py::arg("level") = 0.95);
 
+  m.def("student_t_quantile", &icedem::student_t_quantile, py::arg("p"), py::arg("df"),
+        "The t of Student's distribution with P(T <= t) = p, df > 0 degrees of freedom");
+  m.def("student_t_cdf", &icedem::student_t_cdf, py::arg("t"), py::arg("df"),
+        "P(T <= t) for Student's t with df > 0 degrees of freedom");
+  m.def(
+      "welch_difference",
+      [](const std::vector<double>& a, const std::vector<double>& b, double level) {
+        const icedem::WelchDifference w = icedem::welch_difference(a, b, level);
+        const auto num = [](double v) {
+          return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+        };
+        py::dict d;
+        d["n_a"] = w.n_a;
+        d["n_b"] = w.n_b;
+        d["difference"] = num(w.difference);
+        d["half_width"] = num(w.half_width);
+        d["df"] = num(w.df);
+        d["level"] = w.level;
+        return d;
+      },
+      py::arg("a"), py::arg("b"), py::arg("level") = 0.95);
+
   m.def(
       "report",
       [](const fs::path& dir, const std::optional<fs::path>& out, bool force,

@@ -168,12 +168,18 @@ add_output_test(cli.analyze "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml
          ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 find_python_with(ICEDEM_TOML_PYTHON "import tomllib" "tomllib (Python 3.11 or later)")
-add_output_test(cli.failure_map "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/failure_map.sh
-         $<TARGET_FILE:icedem> ${tiny_cone} ${ICEDEM_TOML_PYTHON}
-         ${PROJECT_SOURCE_DIR}/tools/failure_map.py ${CMAKE_CURRENT_BINARY_DIR}/cli-failure-map)
-add_output_test(cli.compare_ensembles "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_ensembles.sh
-         ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/compare_ensembles.py
-         ${CMAKE_CURRENT_BINARY_DIR}/cli-compare-ensembles)
+# the tools that take the icedem module's statistics (compare_ensembles.py, failure_map.py):
+# where the module is built, with its interpreter and this build's package first on the path
+if(ICEDEM_PYTHON)
+  set(tools_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  add_output_test(cli.failure_map "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/failure_map.sh
+           $<TARGET_FILE:icedem> ${tiny_cone} ${Python_EXECUTABLE}
+           ${PROJECT_SOURCE_DIR}/tools/failure_map.py ${CMAKE_CURRENT_BINARY_DIR}/cli-failure-map)
+  add_output_test(cli.compare_ensembles "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_ensembles.sh
+           ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/compare_ensembles.py
+           ${CMAKE_CURRENT_BINARY_DIR}/cli-compare-ensembles)
+  set_tests_properties(cli.failure_map cli.compare_ensembles PROPERTIES ENVIRONMENT "${tools_env}")
+endif()
 # `icedem report`: its script needs Python 3.11 with matplotlib and numpy
 find_python_with(ICEDEM_PLOT_PYTHON "import tomllib, matplotlib, numpy"
                  "matplotlib and numpy (python3-matplotlib, python3-numpy), for the report test")
@@ -271,15 +277,17 @@ foreach(variant IN ITEMS dt dt_half wide)
                        FIXTURES_SETUP hsva_ensemble_${variant} LABELS targets TIMEOUT 36000)
 endforeach()
 add_test(NAME validation.hsva_1010_time_step_halved_ensembles
-         COMMAND ${Python3_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
+         COMMAND ${Python_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
                  ${hsva_dir}/ensemble_dt_half --only ${ensemble_statistics})
 add_test(NAME validation.hsva_1010_sheet_width_ensembles
-         COMMAND ${Python3_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
+         COMMAND ${Python_EXECUTABLE} ${compare_ensembles} ${hsva_dir}/ensemble_dt
                  ${hsva_dir}/ensemble_wide --only ${ensemble_statistics})
 set_tests_properties(validation.hsva_1010_time_step_halved_ensembles PROPERTIES
-                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_dt_half" LABELS targets)
+                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_dt_half" LABELS targets
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 set_tests_properties(validation.hsva_1010_sheet_width_ensembles PROPERTIES
-                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_wide" LABELS targets)
+                     FIXTURES_REQUIRED "hsva_ensemble_dt;hsva_ensemble_wide" LABELS targets
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 
 # One flexural strength whatever the test (issue 31): the faithful sheet's floating strips (edge
 # load, 60 degree slope) and in-situ cantilevers, 8 seeds each (about 12 minutes on two cores),
@@ -311,7 +319,7 @@ add_test(NAME tools.benchmark_strength
 # the Python module (python/): its pytest suites, one CTest test per file, with the package of
 # this build first on the path and the command-line program to compare with
 if(ICEDEM_PYTHON)
-  foreach(suite scenario simulation runs examples)
+  foreach(suite scenario simulation runs examples statistics)
     add_test(NAME python.${suite}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${PROJECT_SOURCE_DIR}/python/tests/test_${suite}.py)

@@ -31,65 +31,26 @@ import math
 import pathlib
 import sys
 
-def _betainc(a, b, x):
-    """The regularized incomplete beta function I_x(a, b), by its continued fraction (modified
-    Lentz; Press et al., Numerical Recipes, 6.4)."""
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    if x > (a + 1.0) / (a + b + 2.0):
-        return 1.0 - _betainc(b, a, 1.0 - x)
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
-                     a * math.log(x) + b * math.log1p(-x)) / a
-    tiny = 1e-300
-    f, c, d = 1.0, 1.0, 0.0
-    for i in range(400):
-        m = i // 2
-        if i == 0:
-            num = 1.0
-        elif i % 2 == 0:
-            num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
-        else:
-            num = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))
-        d = 1.0 + num * d
-        d = 1.0 / (d if abs(d) > tiny else tiny)
-        c = 1.0 + num / c
-        c = c if abs(c) > tiny else tiny
-        f *= c * d
-        if abs(1.0 - c * d) < 1e-15:
-            break
-    return front * (f - 1.0)
+# the statistics are the icedem module's (analysis/statistics in C++, as icedem ensemble's own:
+# tools/install-python.sh, or PYTHONPATH=build/release/python)
+try:
+    import icedem
+except ImportError as e:  # pragma: no cover - said to the user
+    sys.exit(f"compare_ensembles.py: the icedem module is needed for its statistics ({e}): "
+             "run tools/install-python.sh or set PYTHONPATH=build/release/python")
 
 
 def t975(df):
-    """The 97.5 % quantile of Student's t for df > 0 degrees of freedom (fractional too):
-    P(T <= t) = 1 - I_{df / (df + t^2)}(df / 2, 1 / 2) / 2, solved by bisection."""
-    if math.isinf(df):
-        return 1.959963984540054
-    lo, hi = 0.0, 1e3
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if 1.0 - 0.5 * _betainc(0.5 * df, 0.5, df / (df + mid * mid)) < 0.975:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    """The 97.5 % quantile of Student's t for df > 0 degrees of freedom (fractional too)."""
+    return 1.959963984540054 if math.isinf(df) else icedem.student_t_quantile(0.975, df)
 
 
 def welch(a_values, b_values):
     """Difference of means b - a, its 95 % half-width and the Welch-Satterthwaite df; None for
-    the half-width and df when either side has fewer than two values."""
-    na, nb = len(a_values), len(b_values)
-    ma, mb = sum(a_values) / na, sum(b_values) / nb
-    if na < 2 or nb < 2:
-        return {"difference": mb - ma, "half_width": None, "df": None}
-    va = sum((v - ma) ** 2 for v in a_values) / (na - 1) / na
-    vb = sum((v - mb) ** 2 for v in b_values) / (nb - 1) / nb
-    if va + vb == 0.0:  # no scatter on either side: df is infinite (written as null)
-        return {"difference": mb - ma, "half_width": 0.0, "df": None}
-    df = (va + vb) ** 2 / (va ** 2 / (na - 1) + vb ** 2 / (nb - 1))
-    return {"difference": mb - ma, "half_width": t975(df) * math.sqrt(va + vb), "df": df}
+    the half-width and df when either side has fewer than two values (df None, half-width 0
+    without scatter)."""
+    w = icedem.welch_difference(a_values, b_values)
+    return {"difference": w["difference"], "half_width": w["half_width"], "df": w["df"]}
 
 
 def load(path):
@@ -211,12 +172,8 @@ def main_run(args):
 
 def mean_interval(vals):
     """Mean and the half-width of its 95 % Student-t interval (None for one value)."""
-    n = len(vals)
-    m = sum(vals) / n
-    if n < 2:
-        return m, None
-    sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1))
-    return m, t975(n - 1) * sd / math.sqrt(n)
+    m = icedem.mean_interval(vals)
+    return m["mean"], m["half_width"]
 
 
 def chain(ensembles, keys=None):

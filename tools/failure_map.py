@@ -33,23 +33,19 @@ import sys
 import tomllib
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from compare_ensembles import t975, two_digits  # noqa: E402  (beside this script)
+from compare_ensembles import icedem, two_digits  # noqa: E402  (beside this script)
 
 # a peak is ended by the first breaking event in [t_peak - BEFORE, t_peak + AFTER] [s]
 BEFORE, AFTER = 0.02, 0.2
 
 
 def stats(values):
-    values = [v for v in values if v is not None and not math.isnan(v)]
-    n = len(values)
-    if n == 0:
-        return {"n": 0, "mean": None, "ci95_half_width": None}
-    mean = sum(values) / n
-    if n == 1:
-        return {"n": 1, "mean": mean, "ci95_half_width": None}
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    return {"n": n, "mean": mean, "sd": sd,
-            "ci95_half_width": t975(n - 1) * sd / math.sqrt(n)}
+    """n, mean, sd and the 95 % Student-t half-width (the icedem module's statistics)."""
+    m = icedem.mean_interval(values)
+    out = {"n": m["n"], "mean": m["mean"], "ci95_half_width": m["half_width"]}
+    if m["n"] > 1:
+        out["sd"] = m["sd"]
+    return out
 
 
 def read_csv(path):

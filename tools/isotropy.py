@@ -49,18 +49,14 @@ PACKINGS = {"random": ["--set", "ice.packing=random", "--set", "ice.size_dispers
             "square": ["--set", "ice.packing=square"],
             "hexagonal": ["--set", "ice.packing=hexagonal"]}
 ANGLES = [0.0, 45.0, 90.0]
-# t_0.975 for 1..30 degrees of freedom
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
-
-
 def stats(values):
-    n = len(values)
-    mean = sum(values) / n
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
-    half = T975[min(n - 1, 30) - 1] * sd / math.sqrt(n) if n > 1 else float("nan")
-    return {"n": n, "mean": mean, "sd": sd, "ci95_half_width": half}
+    """n, mean, sd (0 for one value) and the 95 % Student-t half-width (the icedem module's)."""
+    import icedem  # tools/install-python.sh
+
+    m = icedem.mean_interval(values)
+    half = m["half_width"] if m["half_width"] is not None else float("nan")
+    return {"n": m["n"], "mean": m["mean"], "sd": m["sd"] if m["sd"] is not None else 0.0,
+            "ci95_half_width": half}
 
 
 def run_one(icedem, out, packing, angle, seed):

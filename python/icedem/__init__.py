@@ -28,6 +28,7 @@ from ._core import InputError
 __version__: str = _core.__version__
 __all__ = ["InputError", "Scenario", "Simulation", "scenario", "run", "resume", "analyze",
            "report", "bending_test", "bond_strength", "calibrate_sweep", "mean_interval",
+           "welch_difference", "student_t_quantile", "student_t_cdf",
            "run_statistic",
            "__version__"]
 
@@ -228,6 +229,22 @@ def mean_interval(values, level: float = 0.95) -> dict:
     "low", "high"} (None where a sample is too small)."""
     return _core.mean_interval([math.nan if v is None else float(v) for v in values],
                                float(level))
+
+
+def welch_difference(a, b, level: float = 0.95) -> dict:
+    """The difference of two samples' means, b - a, with Welch's confidence interval (unequal
+    variances, Welch-Satterthwaite degrees of freedom), as tools/compare_ensembles.py gives it:
+    {"n_a", "n_b", "difference", "half_width", "df", "level"} (None where a side has fewer than
+    two values; df None and half_width 0 without scatter). None and non-finite values are left
+    out."""
+    def clean(values):
+        return [math.nan if v is None else float(v) for v in values]
+
+    return _core.welch_difference(clean(a), clean(b), float(level))
+
+
+student_t_quantile = _core.student_t_quantile
+student_t_cdf = _core.student_t_cdf
 
 
 def run_statistic(analysis: Mapping[str, Any], key: str) -> float:

@@ -104,6 +104,29 @@ SampleSummary summarize_sample(const std::vector<double>& values, double level) 
   return s;
 }
 
+WelchDifference welch_difference(const std::vector<double>& a, const std::vector<double>& b,
+                                 double level) {
+  const SampleSummary sa = summarize_sample(a, level), sb = summarize_sample(b, level);
+  WelchDifference w;
+  w.level = level;
+  w.n_a = sa.n;
+  w.n_b = sb.n;
+  if (sa.n == 0 || sb.n == 0) return w;
+  w.difference = sb.mean - sa.mean;
+  if (sa.n < 2 || sb.n < 2) return w;
+  const double va = sa.std_dev * sa.std_dev / static_cast<double>(sa.n);
+  const double vb = sb.std_dev * sb.std_dev / static_cast<double>(sb.n);
+  if (va + vb == 0.0) {  // no scatter on either side
+    w.half_width = 0.0;
+    w.df = INFINITY;
+    return w;
+  }
+  w.df = (va + vb) * (va + vb) /
+         (va * va / static_cast<double>(sa.n - 1) + vb * vb / static_cast<double>(sb.n - 1));
+  w.half_width = student_t_quantile(0.5 * (1.0 + level), w.df) * std::sqrt(va + vb);
+  return w;
+}
+
 double quantile(std::vector<double> values, double p) {
   if (values.empty()) return NAN;
   std::sort(values.begin(), values.end());

@@ -30,6 +30,18 @@ struct SampleSummary {
 };
 SampleSummary summarize_sample(const std::vector<double>& values, double level = 0.95);
 
+// The difference of the means of two samples, b - a, with the two-sided confidence interval of
+// Welch's t (unequal variances): difference +- t_{(1 + level) / 2, df} sqrt(s_a^2 / n_a +
+// s_b^2 / n_b), df by Welch-Satterthwaite. Non-finite values are left out. Fewer than 2 values
+// on either side: no interval (NaN); no scatter on either side: half width 0 and df infinite.
+struct WelchDifference {
+  std::size_t n_a = 0, n_b = 0;
+  double difference = NAN, half_width = NAN, df = NAN;
+  double level = 0.95;
+};
+WelchDifference welch_difference(const std::vector<double>& a, const std::vector<double>& b,
+                                 double level = 0.95);
+
 // The p-quantile (p in [0, 1]) of the values by linear interpolation between order statistics
 // (the "type 7" rule of R and numpy's default); NaN for no values.
 double quantile(std::vector<double> values, double p);
