@@ -94,6 +94,7 @@ add_library(icedem_core STATIC
   src/icedem/engine/timestep.cpp
   src/icedem/models/damping.cpp
   src/icedem/models/strength_scatter.cpp
+  src/icedem/models/spring_mount.cpp
   src/icedem/neighbor/neighbor_list.cpp
   src/icedem/geometry/revolved.cpp
   src/icedem/geometry/mesh.cpp

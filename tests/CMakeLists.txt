@@ -33,6 +33,7 @@ add_executable(icedem_tests
   physics/test_water.cpp
   physics/test_bending.cpp
   physics/test_solid_ice.cpp
+  physics/test_spring_mount.cpp
 )
 target_include_directories(icedem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(icedem_tests PRIVATE ICEDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -160,6 +161,14 @@ add_output_test(cli.resume_identity_weibull "PASS$" bash
          ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh $<TARGET_FILE:icedem> ${tiny_cone}
          ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-weibull --set bond.strength_distribution=weibull
          --set bond.weibull_modulus=5)
+# a cone on a spring: its motion rests in the checkpoint, so that a resume is exact
+add_output_test(cli.resume_identity_spring_mount "PASS$" bash
+         ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh $<TARGET_FILE:icedem> ${tiny_cone}
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-spring-mount --set structure.mount_mass=20
+         --set structure.mount_frequency=[8,0,0] --set structure.mount_damping=[0.05,0,0])
+add_output_test(cli.spring_mount "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/spring_mount.sh
+         $<TARGET_FILE:icedem> ${ICEDEM_TOML_PYTHON} ${tiny_cone}
+         ${CMAKE_CURRENT_BINARY_DIR}/cli-spring-mount)
 add_output_test(cli.non_finite_stops_cleanly "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/non_finite.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-non-finite)
 add_output_test(cli.set_before_and_after_the_scenario "length = 0\\.5[^#]*width = 0\\.3"

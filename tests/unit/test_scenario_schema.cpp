@@ -109,6 +109,9 @@ cone_angle_deg = 50.0
 top_diameter = 0.08
 height = 0.3
 shaft_height = 0.2
+mount_mass = 250.0
+mount_frequency = [2.0, 0.0, 0.0]
+mount_damping = [0.02, 0.0, 0.0]
 position = [-0.2, 0.0, 0.0]
 [structure.pile]
 kind = "cylinder"

@@ -96,6 +96,11 @@ void Simulation::prepare() {
   update_plate_shares();
   if (dt_ <= 0.0) dt_ = auto_time_step(*this).dt;
   compute_loads(0.0);  // loads at the initial state, with no increment of the stored springs
+  for (auto& s : structures) {
+    if (!s.mount.active()) continue;
+    s.base = s.position - s.mount.u;
+    s.mount.start(s.force);
+  }
   prepared_ = true;
 }
 
@@ -105,7 +110,15 @@ void Simulation::step() {
   StageClock clock(profile ? &stage_times : nullptr);
   // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
   moved2_ = kick_drift();
-  for (auto& s : structures) s.position += s.velocity * dt_;
+  for (auto& s : structures) {
+    if (s.mount.active()) {  // the mount moves as prescribed, the structure on its springs
+      s.mount.kick_drift(dt_);
+      s.base += s.velocity * dt_;
+      s.position = s.base + s.mount.u;
+    } else {
+      s.position += s.velocity * dt_;
+    }
+  }
   clock.lap(StageTimes::integration);
   time_ += dt_;
   ++step_;
@@ -114,6 +127,9 @@ void Simulation::step() {
   // bonds first: a bond broken now is already a plain contact in this step
   compute_loads(dt_, &clock);
   kick();  // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
+  for (auto& s : structures) {
+    if (s.mount.active()) s.mount.kick(s.force, dt_);  // the ice's load drives its springs
+  }
   clock.lap(StageTimes::integration);
   if (profile) ++stage_times.steps;
 }
@@ -553,7 +569,8 @@ void Simulation::compute_structure_loads(double dt) {
         [&](const auto& shape) {
           constexpr int K = std::decay_t<decltype(shape)>::max_hits;
           const Aabb box = shape.bounds();
-          const Vec3 origin = s.position, vwall = s.velocity;
+          const Vec3 origin = s.position;
+          const Vec3 vwall = s.mount.active() ? s.velocity + s.mount.v : s.velocity;
           const LinearContactLaw law = s.contact;
           WallSlot* slots = s.slots.data();
           Vec3* sums = block_sums_.data();

@@ -11,6 +11,7 @@
 #include "icedem/geometry/revolved.hpp"
 #include "icedem/geometry/rod.hpp"
 #include "icedem/models/linear_contact.hpp"
+#include "icedem/models/spring_mount.hpp"
 
 namespace icedem {
 
@@ -27,7 +28,7 @@ struct Structure {
   std::string name;
   Shape shape;
   Vec3 position;             // current position of the shape's local origin [m]
-  Vec3 velocity;             // prescribed translational velocity [m/s]
+  Vec3 velocity;             // prescribed translational velocity (of the mount, if any) [m/s]
   LinearContactLaw contact;  // particle-structure contact law
   // load exerted by the particles during the last step
   Vec3 force;                  // [N]
@@ -35,6 +36,10 @@ struct Structure {
   std::uint64_t contacts = 0;  // number of particle contacts in the last step
   // per-particle contact history: slots [p * max_hits, (p + 1) * max_hits)
   std::vector<WallSlot> slots;
+  // on springs (mount.active()): `velocity` is the mount's, which moves from `base`; the
+  // structure stands at base + mount.u and moves at velocity + mount.v, driven by `force`
+  SpringMount mount{};
+  Vec3 base{};  // the mount's position [m]
 
   [[nodiscard]] int max_hits() const {
     return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::max_hits; }, shape);

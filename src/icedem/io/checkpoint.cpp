@@ -139,6 +139,13 @@ std::uint64_t contact_print(const LinearContactLaw& law) {
   return f.h;
 }
 
+std::uint64_t mount_print(const SpringMount& m) {
+  Fnv f;
+  f(m.mass, m.frequency.x, m.frequency.y, m.frequency.z, m.damping_ratio.x, m.damping_ratio.y,
+    m.damping_ratio.z);
+  return f.h;
+}
+
 std::string where(const std::filesystem::path& path) {
   return fmt::format("checkpoint '{}'", path.string());
 }
@@ -443,6 +450,14 @@ void visit_body(Io& io, Sim& sim, const Counts& c) {
     io.scalar(s.moment);
     io.scalar(s.contacts);
     io.slots(s.slots, n * static_cast<std::uint64_t>(s.max_hits()));
+    // a spring mount's state (zeros without one)
+    io.scalar(s.base);
+    io.scalar(s.mount.u);
+    io.scalar(s.mount.v);
+    io.scalar(s.mount.a);
+    io.scalar(s.mount.last_force);
+    io.scalar(s.mount.work);
+    io.scalar(s.mount.damping_loss);
   }
 
   io.array(sim.applied_force, c.applied_force);
@@ -472,6 +487,7 @@ void write_header(Writer& w, const Simulation& sim) {
     w.scalar(static_cast<std::uint32_t>(s.max_hits()));
     w.scalar(shape_print(s.shape));
     w.scalar(contact_print(s.contact));
+    w.scalar(mount_print(s.mount));
   }
 }
 
@@ -522,6 +538,7 @@ Counts read_header(Reader& r, const Simulation& sim) {
     const auto hits = r.get<std::uint32_t>("the header");
     const auto shape = r.get<std::uint64_t>("the header");
     const auto contact = r.get<std::uint64_t>("the header");
+    const auto mount = r.get<std::uint64_t>("the header");
     if (c.structures != here.structures) continue;
     const Structure& s = sim.structures[k];
     if (name != s.name) {
@@ -535,6 +552,9 @@ Counts read_header(Reader& r, const Simulation& sim) {
     }
     if (contact != contact_print(s.contact)) {
       diffs.push_back(fmt::format("structure '{}' has different contact parameters", name));
+    }
+    if (mount != mount_print(s.mount)) {
+      diffs.push_back(fmt::format("structure '{}' has a different spring mount", name));
     }
   }
   if (!diffs.empty()) {

@@ -52,14 +52,22 @@ void for_each_row(std::istream& in, const std::string& file, std::size_t columns
 
 }  // namespace
 
-std::string forces_csv_header(const std::vector<std::string>& structure_names) {
+std::string forces_csv_header(const std::vector<std::string>& structure_names,
+                              const std::vector<bool>& mounted) {
   std::string head = "time_s";
-  for (const std::string& n : structure_names) {
+  for (std::size_t k = 0; k < structure_names.size(); ++k) {
+    const std::string& n = structure_names[k];
     head.append(
         fmt::format(",{0}_ice_load_N,{0}_ice_load_mean_N,{0}_ice_load_max_N,{0}_Fx_N,{0}_Fy_N,{0}_"
                     "Fz_N,{0}_Mx_Nm,{0}_My_Nm,"
                     "{0}_Mz_Nm,{0}_contacts",
                     n));
+    if (k < mounted.size() && mounted[k]) {
+      head.append(
+          fmt::format(",{0}_ux_m,{0}_uy_m,{0}_uz_m,{0}_vx_m_per_s,{0}_vy_m_per_s,{0}_vz_m_per_s,"
+                      "{0}_ax_m_per_s2,{0}_ay_m_per_s2,{0}_az_m_per_s2",
+                      n));
+    }
   }
   head.append(",broken_bonds\n");
   return head;
@@ -72,6 +80,11 @@ std::string forces_csv_row(double time, int time_decimals,
     row.append(fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{}",
                            c.ice_load, c.interval_mean, c.interval_max, c.force.x, c.force.y,
                            c.force.z, c.moment.x, c.moment.y, c.moment.z, c.contacts));
+    if (c.mounted) {
+      const Vec3 &u = c.displacement, &v = c.velocity, &a = c.acceleration;
+      row.append(fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", u.x,
+                             u.y, u.z, v.x, v.y, v.z, a.x, a.y, a.z));
+    }
   }
   row.append(fmt::format(",{}\n", broken));
   return row;

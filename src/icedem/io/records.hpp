@@ -30,10 +30,15 @@ struct StructureLoadSample {
   double interval_max = 0.0;   // its largest value of any step in that interval [N]
   Vec3 force, moment;          // [N], [N m]
   std::size_t contacts = 0;
+  // a structure on springs: its motion relative to its mount (columns only for such)
+  bool mounted = false;
+  Vec3 displacement, velocity, acceleration;  // [m], [m/s], [m/s^2]
 };
 
-// The header line (with its newline) for structures with these names.
-std::string forces_csv_header(const std::vector<std::string>& structure_names);
+// The header line (with its newline) for structures with these names; mounted[k] (where given)
+// adds structure k's motion on its springs: NAME_ux_m ... NAME_az_m_per_s2.
+std::string forces_csv_header(const std::vector<std::string>& structure_names,
+                              const std::vector<bool>& mounted = {});
 // One row (with its newline); `time_decimals` digits after the point for the time.
 std::string forces_csv_row(double time, int time_decimals,
                            const std::vector<StructureLoadSample>& loads, std::size_t broken);

@@ -280,8 +280,12 @@ void IceRun::open_records() {
   }
   if (!resumed_) {
     std::vector<std::string> names;
-    for (const Structure& c : sim().structures) names.push_back(c.name);
-    std::fputs(forces_csv_header(names).c_str(), forces_);
+    std::vector<bool> mounted;
+    for (const Structure& c : sim().structures) {
+      names.push_back(c.name);
+      mounted.push_back(c.mount.active());
+    }
+    std::fputs(forces_csv_header(names, mounted).c_str(), forces_);
     std::fputs(breaks_csv_header, breaks_);
   }
 }
@@ -296,7 +300,8 @@ void IceRun::write_forces_row() {
     const Structure& c = sim().structures[k];
     const double now = ice_load(k);
     LoadInterval& l = state_.interval[k];
-    loads_[k] = {now, l.mean(now), l.max(now), c.force, c.moment, c.contacts};
+    loads_[k] = {now,        l.mean(now),      l.max(now), c.force,   c.moment,
+                 c.contacts, c.mount.active(), c.mount.u,  c.mount.v, c.mount.a};
     l = LoadInterval{};
   }
   std::fputs(forces_csv_row(sim().time(), time_decimals_, loads_, sim().breaks.size()).c_str(),

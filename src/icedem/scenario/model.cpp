@@ -297,6 +297,9 @@ Model build_model(const Scenario& s, int threads) {
                   {},
                   0,
                   {}};
+    str.mount.mass = st.mount_mass;
+    str.mount.frequency = st.mount_frequency;
+    str.mount.damping_ratio = st.mount_damping;
     sim.add_structure(std::move(str));
     const Vec3 rel = st.velocity * st.direction - ice_velocity;
     const double len = norm(rel);

@@ -466,6 +466,37 @@ void read_structure(Reader& r, Target& t, const std::string& p, const std::strin
     }
   }
   t.st = nullptr;
+  // the spring mount: a mass and a frequency together, each component in its range
+  const Vec3& f = st.mount_frequency;
+  const Vec3& z = st.mount_damping;
+  for (const double c : {f.x, f.y, f.z}) {
+    if (!(c >= 0.0 && c < 1e6)) {
+      throw r.error(p + ".mount_frequency",
+                    fmt::format("each frequency must be 0 (held) or positive, below 1 MHz; found "
+                                "[{}, {}, {}]",
+                                f.x, f.y, f.z));
+    }
+  }
+  for (const double c : {z.x, z.y, z.z}) {
+    if (!(c >= 0.0 && c < 1.0)) {
+      throw r.error(
+          p + ".mount_damping",
+          fmt::format("each damping ratio must lie in [0, 1); found [{}, {}, {}]", z.x, z.y, z.z));
+    }
+  }
+  const bool springs = f.x > 0.0 || f.y > 0.0 || f.z > 0.0;
+  if (st.mount_mass > 0.0 && !springs) {
+    throw r.error(p + ".mount_mass",
+                  "a structure on springs needs a positive mount_frequency along at least one "
+                  "axis");
+  }
+  if (!(st.mount_mass > 0.0) && springs) {
+    throw r.error(p + ".mount_frequency",
+                  "a mount frequency needs structure.mount_mass, the mass that moves (kg)");
+  }
+  if (!(st.mount_mass > 0.0) && (z.x > 0.0 || z.y > 0.0 || z.z > 0.0)) {
+    throw r.error(p + ".mount_damping", "a mount damping needs structure.mount_mass");
+  }
 }
 
 void read_structures(Reader& r, Target& t, toml::table& root) {

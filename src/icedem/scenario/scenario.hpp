@@ -137,6 +137,10 @@ struct StructureScenario {
   // mesh
   std::string file;  // STL path as resolved (relative to the scenario file's folder)
   double scale{};
+  // a spring mount (models/spring_mount.hpp): mass [kg] (0: rigid, moved as prescribed), natural
+  // frequency per axis [Hz] (0: held along it) and damping ratio per axis [-]
+  double mount_mass{};
+  Vec3 mount_frequency, mount_damping;
 };
 
 enum class EdgeBoundary : std::uint8_t { free, roller, held };

@@ -172,6 +172,32 @@ std::vector<Key> structure_and_run_keys() {
        .to = of_structure(&StructureScenario::scale),
        .read_by = sheet_runs,
        .structure_kinds = mesh},
+      {.name = "structure.mount_mass",
+       .def = constant(0.0),
+       .range = non_negative,
+       .doc = "[kg] the structure stands on springs (one degree of freedom per axis, "
+              "`mount_frequency` and `mount_damping`), driven by the ice load, relative to its "
+              "mount, which moves as `velocity` and `direction` prescribe; the mass that moves "
+              "(a structure's modal mass at the ice's level); 0: rigid, moved as prescribed",
+       .to = of_structure(&StructureScenario::mount_mass),
+       .read_by = sheet_runs,
+       .structure_kinds = all_structures,
+       .write = Key::unless_default},
+      {.name = "structure.mount_frequency",
+       .def = constant(Vec3{0.0, 0.0, 0.0}),
+       .doc = "[Hz] natural frequency of the mount along x, y and z, f = sqrt(k / m) / (2 pi) "
+              "(0: held along that axis); with `mount_mass` > 0 at least one is positive",
+       .to = of_structure(&StructureScenario::mount_frequency),
+       .read_by = sheet_runs,
+       .structure_kinds = all_structures,
+       .write = Key::unless_default},
+      {.name = "structure.mount_damping",
+       .def = constant(Vec3{0.0, 0.0, 0.0}),
+       .doc = "[-] damping ratio of the mount along x, y and z, c / (2 m 2 pi f), each in [0, 1)",
+       .to = of_structure(&StructureScenario::mount_damping),
+       .read_by = sheet_runs,
+       .structure_kinds = all_structures,
+       .write = Key::unless_default},
       // read last: the default depends on the kind's keys
       {.name = "structure.position",
        .dim = Dim::length,

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# A structure on springs (structure.mount_*): bad mounts get file, line, key and exit 2; a cone on
+# a spring along the drive moves under the ice load, and every row of forces.csv obeys its
+# equation of motion, m a = F - k u - c v, along x (the load the ice exerts, as recorded), and
+# holds it still along the held axes.
+# usage: spring_mount.sh ICEDEM PYTHON SCENARIO WORKDIR
+set -u
+icedem=$1 python=$2 scenario=$3 work=$4
+rm -rf "$work" && mkdir -p "$work"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/expect_exit_2.sh"  # expect REGEX ARGS...
+mount=(--set structure.mount_mass=20 --set 'structure.mount_frequency=[8, 0, 0]'
+       --set 'structure.mount_damping=[0.05, 0, 0]')
+
+expect "key 'structure.mount_mass': a structure on springs needs a positive mount_frequency" \
+  check "$scenario" --set structure.mount_mass=20
+expect "key 'structure.mount_frequency': a mount frequency needs structure.mount_mass" \
+  check "$scenario" --set 'structure.mount_frequency=[8, 0, 0]'
+expect "key 'structure.mount_damping': each damping ratio must lie in \[0, 1\)" \
+  check "$scenario" "${mount[@]}" --set 'structure.mount_damping=[1.5, 0, 0]'
+expect "key 'structure.mount_frequency': each frequency must be 0 \(held\) or positive" \
+  check "$scenario" "${mount[@]}" --set 'structure.mount_frequency=[-1, 0, 0]'
+expect "key 'structure.mount_mass': must not be negative, found -1" \
+  check "$scenario" --set structure.mount_mass=-1
+sed -e 's/^velocity = 0.5$/velocity = 0.5\nmount_mass = 20.0\nmount_damping = [2.0, 0.0, 0.0]\nmount_frequency = [8.0, 0.0, 0.0]/' \
+  "$scenario" > "$work/bad.toml"
+expect "bad.toml:[0-9]+: key 'structure.mount_damping'" check "$work/bad.toml"
+
+"$icedem" run "$scenario" --out "$work/run" --quiet "${mount[@]}" --duration 0.2 ||
+  fail "the run on a spring"
+"$python" - "$work/run/forces.csv" <<'PY' || fail "equation of motion"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+m, f, zeta = 20.0, 8.0, 0.05
+k, c = m * (2 * math.pi * f) ** 2, 2 * zeta * m * 2 * math.pi * f
+worst, most = 0.0, 0.0
+for r in rows:
+    ux, vx, ax = (float(r[f"cone_{q}"]) for q in ("ux_m", "vx_m_per_s", "ax_m_per_s2"))
+    fx = float(r["cone_Fx_N"])
+    scale = abs(fx) + abs(k * ux) + abs(c * vx) + 1e-9
+    worst = max(worst, abs(m * ax - (fx - k * ux - c * vx)) / scale)  # 7 digits recorded
+    most = max(most, abs(ux))
+    assert float(r["cone_uy_m"]) == 0.0 and float(r["cone_uz_m"]) == 0.0, r
+assert worst < 1e-5, worst
+# the ice pushes the cone back against its drive: the spring is compressed
+assert most > 1e-5 and min(float(r["cone_ux_m"]) for r in rows) < -1e-5, most
+print(f"ok: {len(rows)} rows obey m a = F - k u - c v to {worst:.1e}; largest |u_x| {most:.3g} m")
+PY
+[ "$failures" -eq 0 ] && echo PASS || echo "$failures failure(s)"
