@@ -164,6 +164,7 @@ add_executable(icedem
   apps/icedem/cmd_calibrate.cpp
   apps/icedem/cmd_schema.cpp
   apps/icedem/cmd_ensemble.cpp
+  apps/icedem/options.cpp
 )
 target_link_libraries(icedem PRIVATE icedem_core icedem_warnings CLI11::CLI11)
 

@@ -150,6 +150,8 @@ add_output_test(cli.check_random_sheet_layout
   icedem check ${tiny_cone} --set ice.packing=random)
 add_output_test(cli.bad_input "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-input)
+add_output_test(cli.bad_options "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_options.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-options)
 add_output_test(cli.run_outputs "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_outputs.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-run-outputs
          ${ICEDEM_VTK_PYTHON} ${ICEDEM_READ_VTP})

@@ -183,7 +183,7 @@ void add_bench_command(CLI::App& app, Action& run) {
                   "(minutes) and written there; without it the state is made each time");
   cmd->add_option("--start-time", o->start_time,
                   "cone: simulated time of the mid-breaking state [s]")
-      ->check(CLI::Range(0.0, 8.0))
+      ->check(number_in(0.0, 8.0))
       ->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] { return o->workload == "cone" ? bench_cone(*o) : bench_sheet(*o); };

@@ -101,16 +101,20 @@ void add_calibrate_command(CLI::App& app, Action& run) {
       ->type_name("KEY=VALUE");
   sw->add_option("--sizes", o->sweep.sizes, "Specimen sizes L = b = h [m]")
       ->delimiter(',')
+      ->check(positive_number())
       ->capture_default_str();
-  sw->add_option("--ratios", o->sweep.ratios, "Diameter ratios D/h (default 1, 1/2, ..., 1/10)")
-      ->delimiter(',');
+  sw->add_option("--ratios", o->sweep.ratios,
+                 "Diameter ratios D/h, numbers or fractions (default 1, 1/2, ..., 1/10)")
+      ->delimiter(',')
+      ->transform(fraction())
+      ->check(positive_number());
   sw->add_option("--seeds", o->sweep.seeds,
                  "run.seed of the tests: each (size, ratio) case once per seed (default 1)")
       ->delimiter(',');
   sw->add_option("--min-width", o->sweep.min_width,
                  "Specimen width b = max(L, this x D) (default: 1 for the lattices, 10 for random "
                  "packing)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sw->add_option("--jobs", o->sweep.jobs, "Tests run at once (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
   sw->add_flag("--force", o->force, "Replace the output folder of an earlier sweep");
@@ -132,11 +136,11 @@ void add_calibrate_command(CLI::App& app, Action& run) {
       ->capture_default_str();
   bs->add_option("--size-dispersion", b->size_dispersion,
                  "Built-in fit for this ice.size_dispersion (default 0)")
-      ->check(CLI::Range(0.0, 0.5));
+      ->check(number_in(0.0, 0.5));
   bs->add_option("--weibull-modulus", b->weibull_modulus,
                  "Built-in fit for Weibull-scattered bond strengths of this modulus (default: "
                  "identical bonds)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   bs->callback([b, &run] { run = [b] { return bond_strength(*b); }; });
 }
 

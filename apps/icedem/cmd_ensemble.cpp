@@ -103,7 +103,7 @@ void add_ensemble_command(CLI::App& app, Action& run) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seeds", o->ensemble.seeds, "The seeds instead of 1..N (comma-separated)")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--jobs", o->ensemble.jobs, "Runs at a time (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--out", o->out, "Ensemble folder (default: SCENARIO's name + '-ensemble')");
@@ -111,7 +111,7 @@ void add_ensemble_command(CLI::App& app, Action& run) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   cmd->add_option("--duration", o->duration, "Simulated time of each run [s] (run.duration)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_flag("--resume", o->ensemble.resume,
                 "Continue the ensemble in --out: finished runs are kept, the others resumed");
   cmd->add_flag("--force", o->ensemble.force, "Replace an existing ensemble folder");

@@ -186,7 +186,7 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);  // one KEY=VALUE per --set: the scenario may follow
   cmd->add_option("--duration", o.duration, "Simulated time [s] (overrides run.duration)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--threads", o.threads, "OpenMP threads (0: all cores; overrides run.threads)")
       ->check(CLI::Range(0, 1024));
 }

@@ -48,6 +48,19 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
 // The overrides they make (--set, --duration, --threads). Throws InputError.
 std::vector<Override> overrides_of(const ScenarioOptions& o);
 
+// Checks of numeric options, with messages that print their bounds as a user writes them
+// (options.cpp). check_every_number adds finite_number to every floating-point option of the
+// command line (of every subcommand): NaN and infinity are refused by one rule.
+CLI::Validator finite_number();
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+CLI::Validator number_in(double lo, double hi);
+// A transform that turns a fraction "p/q" into its value (other text is left to the option).
+CLI::Validator fraction();
+void check_every_number(CLI::App& app);
+// The text of a command-line error: "icedem: error: ..." and a pointer to --help.
+std::string failure_message(const CLI::App* app, const CLI::Error& e);
+
 // Exit code for bad input (malformed file, unknown key, invalid value).
 inline constexpr int exit_bad_input = 2;
 // a simulation stopped on a non-finite state (or, in an ensemble, a run could not run)

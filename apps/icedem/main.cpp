@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   icedem::cli::add_calibrate_command(app, run);
   icedem::cli::add_ensemble_command(app, run);
   icedem::cli::add_schema_command(app, run);
+  icedem::cli::check_every_number(app);
+  app.failure_message(icedem::cli::failure_message);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

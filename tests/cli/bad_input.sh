@@ -65,7 +65,7 @@ expect "key 'contact.friction': 9007199254740992 is outside \[0, 10\]" check "$s
 expect "key 'ice.particle_diameter': the sheet would hold about .* particles" check "$scenario" --set ice.length=1e11
 expect "key 'bond.gap_tolerance': .* is outside \[0, 0.016\]" check "$scenario" --set bond.gap_tolerance=10
 expect "key 'ice.density': ice of 1000 kg/m\^3 does not float" check "$scenario" --set ice.density=1000
-expect "option '--duration'" run "$scenario" --out "$work/nan" --duration nan
+expect "^icedem: error: --duration: must be a positive number, not nan" run "$scenario" --out "$work/nan" --duration nan
 expect "key 'run.time_step': 0.002 s exceeds this model's stability limit" check "$scenario" --set run.time_step=2e-3 --set output.force_interval=2e-3
 expect "a key is names joined by dots" check "$scenario" --set ice..length=1
 expect "this scenario has one structure: its keys are structure.KEY" check "$scenario" --set structure.x.y=1
