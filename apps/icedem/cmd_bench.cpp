@@ -14,6 +14,7 @@
 #include "icedem/core/parallel.hpp"
 #include "icedem/generate/bench_sheet.hpp"
 #include "icedem/io/checkpoint.hpp"
+#include "icedem/io/input_error.hpp"
 #include "icedem/run/builtin_files.hpp"
 #include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/model.hpp"
@@ -93,28 +94,32 @@ int bench_cone(const BenchOpts& o) {
   const auto state_steps = static_cast<std::uint64_t>(std::llround(o.start_time / sim.dt()));
   bool made = false;
   double making_s = 0.0;
+  if (!o.state.empty() && std::filesystem::is_directory(state)) {
+    throw InputError("", 0, "--state",
+                     fmt::format("'{}' is a folder: give the name of a checkpoint file (made "
+                                 "there if it does not exist)",
+                                 o.state));
+  }
   if (!o.state.empty() && std::filesystem::exists(state)) {
     try {
       (void)load_checkpoint(state, sim);
     } catch (const CheckpointError& e) {
-      std::cerr << "icedem bench: " << e.what() << "\n(delete it, and the state is made again)\n";
-      return 2;
+      throw InputError("", 0, "--state",
+                       fmt::format("{} (delete it, and the state is made again)", e.what()));
     }
     if (sim.step_count() != state_steps) {
-      std::cerr << fmt::format(
-          "icedem bench: {} holds the state at t = {:g} s, not at --start-time {:g} s: delete "
-          "it or give its time\n",
-          o.state, sim.time(), o.start_time);
-      return 2;
+      throw InputError("", 0, "--state",
+                       fmt::format("{} holds the state at t = {:g} s, not at --start-time {:g} s: "
+                                   "delete it or give its time",
+                                   o.state, sim.time(), o.start_time));
     }
   } else {
     // a state that could not be kept should fail now, not after minutes of making it
     if (!o.state.empty()) {
       const std::filesystem::path dir = state.has_parent_path() ? state.parent_path() : ".";
       if (!std::filesystem::is_directory(dir)) {
-        std::cerr << fmt::format("icedem bench: --state {}: folder '{}' does not exist\n", o.state,
-                                 dir.string());
-        return 2;
+        throw InputError("", 0, "--state",
+                         fmt::format("{}: folder '{}' does not exist", o.state, dir.string()));
       }
     }
     // to the middle of the breaking: the cone meets the edge at once and breaks bonds from

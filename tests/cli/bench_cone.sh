@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `icedem bench --workload cone`: the shortened HSVA case is stepped to --start-time, its state
 # kept in --state; a second bench starts from that state, and the same steps give the same state
-# on 1 and 2 threads; a state of another time, or a file that is not one, is refused (exit 2).
+# on 1 and 2 threads; a state of another time, a file that is not one, a folder, or a start time
+# that is not a finite number is refused (exit 2).
 # usage: bench_cone.sh ICEDEM WORKDIR
 set -u
 icedem=$1 work=$2
@@ -41,4 +42,16 @@ grep -q "junk.ckpt" "$work/e2" || fail "the junk file is not named: $(cat "$work
 "$icedem" bench --workload cone --start-time 0.02 --state "$work/no/such/folder/s.ckpt" 2> "$work/e3"
 [ $? -eq 2 ] && grep -q "does not exist" "$work/e3" || fail "a state in a missing folder: $(cat "$work/e3")"
 "$icedem" bench --workload plate 2> /dev/null; [ $? -eq 2 ] || fail "an unknown workload: exit 2"
+# a folder as the state: one message with the option, not a stream's own text
+mkdir -p "$work/folder"
+"$icedem" bench --workload cone --start-time 0.02 --steps 5 --state "$work/folder" 2> "$work/e4"
+[ $? -eq 2 ] && grep -q "^icedem: error: option '--state': '.*folder' is a folder" "$work/e4" ||
+  fail "a folder as the state: $(cat "$work/e4")"
+# a start time that is not a number of seconds is refused before any step (NaN once passed the
+# range check and made ~9e18 steps)
+for t in nan inf -inf 1e999; do
+  timeout 20 "$icedem" bench --workload cone --start-time="$t" --steps 10 2> "$work/e5"
+  [ $? -eq 2 ] && grep -q "^icedem: error: --start-time: must be a number from 0 to 8, not $t" "$work/e5" ||
+    fail "--start-time $t: $(cat "$work/e5")"
+done
 echo PASS

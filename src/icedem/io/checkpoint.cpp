@@ -584,6 +584,9 @@ void save_checkpoint(const std::filesystem::path& path, const Simulation& sim,
 std::string load_checkpoint(const std::filesystem::path& path, Simulation& sim) {
   std::string data;
   {
+    if (std::error_code dir_ec; std::filesystem::is_directory(path, dir_ec)) {
+      fail(path, "is a folder, not a checkpoint file");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
       const int err = errno;
