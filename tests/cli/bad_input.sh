@@ -37,7 +37,8 @@ expect "error: --set ice.lenght=1: key 'ice.lenght': unknown key; did you mean '
 expect "expected KEY=VALUE" check "$scenario" --set ice.length
 # bond strength scatter: the shape parameter's range, and a shape key of another distribution
 weibull=(--set bond.strength_distribution=weibull)
-expect "key 'bond.weibull_modulus': must be positive" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0
+expect "key 'bond.weibull_modulus': 0 is outside \[1, 1000\]" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0
+expect "key 'bond.weibull_modulus': 0.001 is outside \[1, 1000\]" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0.001
 expect "key 'bond.weibull_modulus': missing required value" check "$scenario" "${weibull[@]}"
 expect "key 'bond.strength_cv': 0.7 is outside \(0, 0.5\]" check "$scenario" --set bond.strength_distribution=normal --set bond.strength_cv=0.7
 expect "key 'bond.strength_cv': applies only to bond.strength_distribution = \"normal\", not \"weibull\"" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=5 --set bond.strength_cv=0.1

@@ -72,6 +72,9 @@ TEST(StrengthScatter, WeibullDrawsFollowTheirCdfWithMeanOne) {
   check_distribution(weibull(5.0), "weibull m = 5");
   check_distribution(weibull(12.0, 7), "weibull m = 12");
   check_distribution(weibull(1.5, 3), "weibull m = 1.5");
+  // the accepted range's ends (bond.weibull_modulus)
+  check_distribution(weibull(min_weibull_modulus, 11), "weibull m = 1 (the smallest accepted)");
+  check_distribution(weibull(max_weibull_modulus, 13), "weibull m = 1000 (the largest accepted)");
 }
 
 TEST(StrengthScatter, NormalDrawsFollowTheirCdfWithMeanOne) {
@@ -211,9 +214,14 @@ TEST(StrengthScatter, ScenarioKeysAreCheckedAndReadBack) {
   EXPECT_EQ(resolved_toml(c, "0").find("strength_distribution"), std::string::npos);
 
   expect_error("strength_distribution = \"weibull\"\nweibull_modulus = 0", "bond.weibull_modulus",
-               "must be positive");
+               "0 is outside [1, 1000]");
   expect_error("strength_distribution = \"weibull\"\nweibull_modulus = -2", "bond.weibull_modulus",
-               "must be positive");
+               "-2 is outside [1, 1000]");
+  // a modulus below 1 would give factors whose mean is not 1 (0.001: every factor 0)
+  expect_error("strength_distribution = \"weibull\"\nweibull_modulus = 0.001",
+               "bond.weibull_modulus", "0.001 is outside [1, 1000]");
+  expect_error("strength_distribution = \"weibull\"\nweibull_modulus = 5e-324",
+               "bond.weibull_modulus", "is outside [1, 1000]");
   expect_error("strength_distribution = \"weibull\"", "bond.weibull_modulus",
                "missing required value");
   expect_error("strength_distribution = \"normal\"\nstrength_cv = 0.6", "bond.strength_cv",

@@ -20,7 +20,7 @@ enum class StrengthDistribution : std::uint8_t {
 
 struct StrengthScatter {
   StrengthDistribution distribution = StrengthDistribution::constant;
-  double weibull_modulus = 0.0;  // m > 0 (weibull)
+  double weibull_modulus = 0.0;  // m in [min_weibull_modulus, max_weibull_modulus] (weibull)
   double cv = 0.0;               // coefficient of variation of the untruncated normal (normal)
   std::uint64_t seed = 1;        // run.seed
 
@@ -29,6 +29,12 @@ struct StrengthScatter {
 
 // The largest coefficient of variation accepted for the normal distribution.
 inline constexpr double max_strength_cv = 0.5;
+// The Weibull moduli accepted. At m = 1 (the exponential law, a coefficient of variation of 1)
+// the factors of a sheet still average 1; below it the law's tail holds most of its mean (at
+// m = 0.001 every drawn factor is 0 in double precision). At m = 1000 the factors are within
+// 0.2 % of 1: a larger modulus is "constant".
+inline constexpr double min_weibull_modulus = 1.0;
+inline constexpr double max_weibull_modulus = 1000.0;
 
 // The uniform in (0, 1) of the bond between the particles with stable ids a and b (either order).
 [[nodiscard]] double strength_uniform(std::uint64_t seed, std::uint32_t a, std::uint32_t b);

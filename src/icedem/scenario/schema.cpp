@@ -292,7 +292,7 @@ std::vector<Key> sheet_keys() {
        .write = Key::unless_default},
       {.name = "bond.weibull_modulus",
        .def = none("required for `\"weibull\"`, not given otherwise"),
-       .range = positive,
+       .range = closed(min_weibull_modulus, max_weibull_modulus),
        .doc =
            "Weibull modulus m: F(f) = 1 - exp(-(f / s)^m), scale s = 1 / Gamma(1 + 1/m) (mean 1); "
            "the coefficient of variation is about 1.2 / m",
