@@ -44,6 +44,10 @@ expect "key 'bond.strength_cv': 0.7 is outside \(0, 0.5\]" check "$scenario" --s
 expect "key 'bond.strength_cv': applies only to bond.strength_distribution = \"normal\", not \"weibull\"" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=5 --set bond.strength_cv=0.1
 expect "key 'bond.weibull_modulus': applies only to bond.strength_distribution = \"weibull\", not \"constant\"" check "$scenario" --set bond.weibull_modulus=5
 expect "cannot open the scenario file" check "$work/no-such-file.toml"
+# keys that once passed without a word: a jitter that unbonds a random packing, a scatter that
+# could start the structure beside the sheet
+expect "key 'ice.position_jitter': applies to the lattice packings \(square, hexagonal\)" check "$scenario" --set ice.packing=random --set ice.position_jitter=0.2
+expect "key 'structure.lateral_scatter': 1e\+06 m could move the structure beyond the sheet's half width, 0.2 m" check "$scenario" --set structure.lateral_scatter=1e6
 # `run` validates before it creates anything
 expect "key 'ice.thicknes'" run "$work/typo.toml" --out "$work/never"
 [ ! -e "$work/never" ] || { echo "FAIL: a bad scenario created its output folder"; failures=$((failures + 1)); }

@@ -413,10 +413,35 @@ void check_plate_added_mass(Reader& r, Target& t) {
   }
 }
 
+// The jitter moves the sites of a lattice; a random packing's discs are placed without gaps or
+// overlaps by its own triangulation, and jittered they lose their contacts (coordination 3.3 ->
+// 1.9 at j = 0.2).
+void check_position_jitter(Reader& r, Target& t) {
+  const IceScenario& ice = t.s->ice;
+  if (ice.position_jitter > 0.0 && ice.packing == Packing::random) {
+    throw r.error("ice.position_jitter",
+                  "applies to the lattice packings (square, hexagonal): a random packing is "
+                  "irregular already, and jittered its discs lose their bonds (give 0)");
+  }
+}
+
+// A shift across the drive of more than half the sheet's width could start the structure beside
+// the ice (D/2 samples one lattice pitch).
+void check_lateral_scatter(Reader& r, Target& t) {
+  const double a = t.st->lateral_scatter, half = 0.5 * t.s->ice.width;
+  if (a > half) {
+    throw r.error(t.prefix + ".lateral_scatter",
+                  fmt::format("{:g} m could move the structure beyond the sheet's half width, "
+                              "{:g} m (ice.width / 2); D/2 samples one lattice pitch",
+                              a, half));
+  }
+}
+
 using Check = void (*)(Reader&, Target&);
 const std::map<std::string_view, Check> checks{
     {"ice.particle_diameter", check_particle_diameter},
     {"ice.calibration", check_calibration},
+    {"ice.position_jitter", check_position_jitter},
     {"ice.cantilever_width", check_cantilever},
     {"boundary.x_min", check_x_min},
     {"bending.span", check_span},
@@ -431,6 +456,7 @@ const std::map<std::string_view, Check> checks{
     {"structure.normal", check_normal},
     {"structure.axis", check_axis},
     {"structure.position", check_position},
+    {"structure.lateral_scatter", check_lateral_scatter},
     {"water.plate_added_mass", check_plate_added_mass},
     {"analysis.structure", check_analysis_structure},
     {"analysis.reference", check_reference},
