@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # `icedem run` ends with the load analysis; `icedem analyze` redoes it with other choices and a
-# measured reference; the figures land in analysis.json, summary.json, peaks.csv and psd.csv.
+# measured reference; the figures land in analysis.json, summary.json, peaks.csv and psd.csv. A
+# damaged forces.csv (cut, rows repeated or missing, a value too large) and a low-pass above the
+# record's Nyquist frequency are refused with the file and line named.
 # usage: analyze.sh ICEDEM SCENARIO REFERENCE WORKDIR
 set -u
 icedem=$1 scenario=$2 reference=$3 work=$4
@@ -44,4 +46,33 @@ grep -q '"floor_fraction": 0.9' "$work/analysis.json" || fail "the choice is not
 # only analysis keys may change after the run
 out=$("$icedem" analyze "$work" --set ice.length=1 2>&1); rc=$?
 [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "changes only analysis" || fail "analyze --set ice.length: $rc $out"
+# a damaged record is refused with the file and line named (exit 2), and the analysis files of the
+# whole record stay as they were
+damaged() {  # damaged NAME REGEX COMMAND...: a copy of the run whose forces.csv COMMAND rewrote
+  local name=$1 regex=$2
+  shift 2
+  rm -rf "$work-$name" && cp -r "$work" "$work-$name"
+  "$@" < "$work/forces.csv" > "$work-$name/forces.csv"
+  local before out rc
+  before=$(md5sum < "$work-$name/analysis.json")
+  out=$("$icedem" analyze "$work-$name" 2>&1); rc=$?
+  [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -Eq -- "^icedem: error: .*$regex" ||
+    fail "analyze of a forces.csv $name: exit $rc: $out (expected /$regex/)"
+  [ "$(md5sum < "$work-$name/analysis.json")" = "$before" ] || fail "$name: analysis.json changed"
+  rm -rf "$work-$name"
+}
+rows=$(wc -l < "$work/forces.csv")
+damaged "cut at a line end" "forces.csv:$((rows - 5)): the record ends at t = .* s, but the run completed at .* s \(summary.json\): it was cut" head -n -5
+damaged "cut inside a row" "forces.csv:$rows: the row is cut short \(no line end\)" head -c -3
+damaged "without its last line end" "forces.csv:$rows: the row is cut short" head -c -1
+damaged "with rows repeated" "forces.csv:52: time .* s does not follow .* s of the row before: the rows are out of order or repeated" awk '{ print } NR >= 41 && NR <= 50 { again[NR] = $0 } NR == 51 { for (k = 41; k <= 50; ++k) print again[k] }'
+damaged "with every other row deleted" "forces.csv:3: time .* s is .* s after the row before, where the run wrote a row every 0.00099[0-9]* s: rows are missing" awk 'NR == 1 || NR % 2 == 0'
+damaged "with a row deleted" "forces.csv:100: time .* s is 0.00199[0-9]* s after the row before, where the rows are 0.00099[0-9]* s apart: rows are missing" sed '100d'
+damaged "with an empty line" "forces.csv:80: an empty line where a row should be" sed '80s/.*//'
+damaged "with a value too large to analyse" "forces.csv: loads from .* N to 1e\+308 N are too large to analyse" awk -F, -v OFS=, 'NR == 200 { $3 = "1e308" } 1'
+damaged "with a value that is not finite" "forces.csv:200: 'nan' is not a finite number" awk -F, -v OFS=, 'NR == 200 { $3 = "nan" } 1'
+# a low-pass at or above the record's Nyquist frequency (about 500 Hz for rows every 1 ms) is refused
+out=$("$icedem" analyze "$work" --set analysis.lowpass_frequency=600 2>&1); rc=$?
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "key 'analysis.lowpass_frequency': 600 Hz is not below the record's Nyquist frequency, 50[0-9.]* Hz" ||
+  fail "a low-pass above the Nyquist frequency: exit $rc: $out"
 echo PASS

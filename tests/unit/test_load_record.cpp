@@ -3,12 +3,17 @@
 // interval mean.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "icedem/analysis/load_analysis.hpp"
 #include "icedem/analysis/psd.hpp"
+#include "icedem/io/input_error.hpp"
 #include "icedem/io/records.hpp"
 #include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/model.hpp"
@@ -207,6 +212,126 @@ TEST(LoadAnalysis, TheLowPassHasTheSamplesBeforeTheWindowAsItsLeadIn) {
   EXPECT_EQ(c.filter_edge_start, 0.0);
   EXPECT_EQ(c.filter_edge_end, 0.0);
   EXPECT_EQ(c.max_filtered_force, 500.0);
+}
+
+}  // namespace
+}  // namespace icedem
+
+namespace icedem {
+namespace {
+
+// The text of a file in `dir`, written for a reader test.
+std::string write_file(const std::filesystem::path& dir, const std::string& name,
+                       const std::string& text) {
+  const std::filesystem::path p = dir / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+// Expects reader(file) to throw InputError whose text holds `what`.
+template <class Read>
+void expect_refused(Read&& reader, const std::string& file, const std::string& what) {
+  try {
+    (void)reader(file);
+    ADD_FAILURE() << file << " was read; expected an error with '" << what << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), file);
+  }
+}
+
+const std::string forces_header = forces_csv_header({"cone"});
+std::string forces_row(double t, double load) {
+  StructureLoadSample s;
+  s.ice_load = s.interval_mean = s.interval_max = load;
+  return forces_csv_row(t, 6, {s}, 0);
+}
+
+TEST(LoadRecord, AWholeRecordIsReadAndADamagedOneIsRefusedWithItsLine) {
+  testing::TempDir tmp;
+  const auto read = [](const std::string& f) { return read_load_record(f, ""); };
+  std::string whole = forces_header;
+  for (int k = 0; k <= 10; ++k) whole += forces_row(0.001 * k, 10.0 * k);
+  whole += forces_row(0.0105, 99.0);  // the run's end between two intervals
+  const LoadRecord r = read(write_file(tmp.path(), "whole.csv", whole));
+  ASSERT_EQ(r.time.size(), 12u);
+  EXPECT_EQ(r.load[10], 100.0);
+  EXPECT_EQ(r.time.back(), 0.0105);
+
+  std::string rows = forces_header;
+  for (int k = 0; k <= 10; ++k) rows += forces_row(0.001 * k, 1.0);
+  expect_refused(read, write_file(tmp.path(), "cut.csv", rows.substr(0, rows.size() - 4)),
+                 ":12: the row is cut short (no line end)");
+  expect_refused(read, write_file(tmp.path(), "header.csv", forces_header.substr(0, 20)),
+                 ":1: the header is cut short");
+  expect_refused(read, write_file(tmp.path(), "repeated.csv", rows + forces_row(0.01, 1.0)),
+                 ":13: time 0.010000 s does not follow 0.01 s of the row before");
+  expect_refused(read,
+                 write_file(tmp.path(), "backwards.csv",
+                            forces_header + forces_row(0.0, 1.0) + forces_row(0.001, 1.0) +
+                                forces_row(0.0005, 1.0)),
+                 ":4: time 0.000500 s does not follow");
+  expect_refused(read,
+                 write_file(tmp.path(), "missing.csv",
+                            forces_header + forces_row(0.0, 1.0) + forces_row(0.001, 1.0) +
+                                forces_row(0.003, 1.0)),
+                 ":4: time 0.003000 s is 0.002 s after the row before, where the rows are 0.001 s "
+                 "apart: rows are missing");
+  expect_refused(read, write_file(tmp.path(), "empty-line.csv", forces_header + "\n"),
+                 ":2: an empty line where a row should be");
+  expect_refused(read, write_file(tmp.path(), "empty.csv", ""), "empty: not a forces.csv");
+}
+
+TEST(BreakRecord, RowsAreCompleteAndInTimeOrder) {
+  testing::TempDir tmp;
+  const auto row = [](double t, std::uint32_t bond) {
+    return fmt::format("{:.6f},1,{},0,1,tension,0,0,0,1,0,0\n", t, bond);
+  };
+  const std::string head = breaks_csv_header;
+  // two breaks in one step share its time
+  const BreakRecord r = read_break_record(
+      write_file(tmp.path(), "ok.csv", head + row(0.01, 3) + row(0.01, 5) + row(0.02, 1)));
+  EXPECT_EQ(r.size(), 3u);
+  EXPECT_EQ(read_break_record(write_file(tmp.path(), "none.csv", "")).size(), 0u);
+  expect_refused(read_break_record,
+                 write_file(tmp.path(), "order.csv", head + row(0.02, 3) + row(0.01, 5)),
+                 ":3: time 0.010000 s is before 0.02 s of the row before");
+  const std::string cut = head + row(0.01, 3);
+  expect_refused(read_break_record,
+                 write_file(tmp.path(), "cut.csv", cut.substr(0, cut.size() - 1)),
+                 ":2: the row is cut short");
+  expect_refused(
+      read_break_record,
+      write_file(tmp.path(), "inf.csv", head + row(0.01, 3) + "inf,1,2,0,1,shear,0,0,0,1,0,0\n"),
+      ":3: 'inf' is not a finite number");
+}
+
+TEST(LoadAnalysis, LoadsWhoseSpectrumOverflowsAndALowPassAboveNyquistAreRefused) {
+  const Scenario s = load_scenario(tiny_cone, {{"analysis.lowpass_frequency", "0"}});
+  LoadRecord r = slow_sine_record();
+  r.file = "forces.csv";
+  r.interval_mean[1500] = 1e308;  // finite, but its square is not
+  try {
+    (void)analyze_load(r, s);
+    ADD_FAILURE() << "a load of 1e308 N was analysed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "forces.csv");
+    EXPECT_NE(std::string(e.what()).find("1e+308 N are too large to analyse"), std::string::npos)
+        << e.what();
+  }
+  // 1 kHz samples: the Nyquist frequency is 500 Hz
+  const Scenario high = load_scenario(tiny_cone, {{"analysis.lowpass_frequency", "500"}});
+  try {
+    (void)analyze_load(slow_sine_record(), high);
+    ADD_FAILURE() << "a low-pass at the Nyquist frequency was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "analysis.lowpass_frequency");
+    EXPECT_NE(std::string(e.what()).find("is not below the record's Nyquist frequency, 500 Hz"),
+              std::string::npos)
+        << e.what();
+  }
+  const Scenario below = load_scenario(tiny_cone, {{"analysis.lowpass_frequency", "499"}});
+  EXPECT_GT(analyze_load(slow_sine_record(), below).peaks.size(), 0u);
 }
 
 }  // namespace

@@ -106,9 +106,54 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
   return out;
 }
 
+namespace {
+
+// The record against the run that wrote it (its summary.json, where there is one): its rows at
+// the run's output interval (output.force_interval in whole steps of its time step), none missing,
+// and, for a run that completed, up to the run's end (not cut at a line end).
+void check_record_against_run(const LoadRecord& r, const fs::path& dir, const Scenario& s) {
+  nlohmann::json summary;
+  try {
+    std::ifstream in(dir / "summary.json");
+    if (!in) return;
+    summary = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return;  // a summary being written; the record's own checks stand
+  }
+  if (!summary.is_object()) return;
+  const auto number = [&](const char* key) {
+    return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>() : NAN;
+  };
+  const double dt = number("time_step_s");
+  if (dt > 0.0 && std::isfinite(dt)) {
+    const double every = dt * static_cast<double>(std::max<long long>(
+                                  1, std::llround(s.output.force_interval / dt)));
+    for (std::size_t k = 1; k < r.time.size(); ++k) {
+      if (r.time[k] - r.time[k - 1] > 1.25 * every) {
+        throw InputError(r.file, static_cast<int>(k) + 2, "",
+                         fmt::format("time {:.9g} s is {:.6g} s after the row before, where the "
+                                     "run wrote a row every {:.6g} s: rows are missing",
+                                     r.time[k], r.time[k] - r.time[k - 1], every));
+      }
+    }
+  }
+  const double end = number("simulated_time_s");
+  const bool completed = summary.contains("status") && summary["status"] == "completed";
+  if (completed && std::isfinite(end) && !r.time.empty() && r.time.back() < end - 1e-6) {
+    throw InputError(r.file, static_cast<int>(r.time.size()) + 1, "",
+                     fmt::format("the record ends at t = {:.9g} s, but the run completed at "
+                                 "{:.9g} s (summary.json): it was cut",
+                                 r.time.back(), end));
+  }
+}
+
+}  // namespace
+
 LoadAnalysis analyze_folder_record(const std::string& dir, const Scenario& s) {
-  return analyze_load(
-      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure), s);
+  const LoadRecord r =
+      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
+  check_record_against_run(r, dir, s);
+  return analyze_load(r, s);
 }
 
 LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& s) {
@@ -193,9 +238,16 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.sample_rate = static_cast<double>(t.size() - 1) / a.record_duration;
   a.max_force = *std::max_element(f.begin(), f.end());
   if (!step_max.empty()) a.max_step_force = *std::max_element(step_max.begin(), step_max.end());
+  if (o.lowpass_frequency > 0.0 && !(o.lowpass_frequency < 0.5 * a.sample_rate)) {
+    throw s.error("analysis.lowpass_frequency",
+                  fmt::format("{:g} Hz is not below the record's Nyquist frequency, {:g} Hz (half "
+                              "its {:g} samples per second): give a lower one, or 0 for no "
+                              "low-pass",
+                              o.lowpass_frequency, 0.5 * a.sample_rate, a.sample_rate));
+  }
   std::vector<double> filtered = f;
   std::size_t head = 0, tail = 0;  // samples at the window's ends left out of the peaks
-  if (o.lowpass_frequency > 0.0 && o.lowpass_frequency < 0.5 * a.sample_rate) {
+  if (o.lowpass_frequency > 0.0) {
     // The low-pass runs over the whole record, so that the window's start has the samples
     // before analysis.start_time as its lead-in. Where the filter has no samples on one side
     // (the record's end; its start, when the window starts there), the zero-phase filter's
@@ -237,6 +289,17 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
     throw s.error("analysis.psd_segment", e.what());
   }
   a.dominant_frequency = a.spectrum.dominant_frequency();
+  // finite loads whose squares overflow (1e308 N) give an infinite or NaN spectrum
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (!finite(a.spectrum.density) || !finite(a.filtered) || !std::isfinite(a.dominant_frequency)) {
+    const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+    throw InputError(record.file, 0, "",
+                     fmt::format("loads from {:.6g} N to {:.6g} N are too large to analyse (their "
+                                 "spectrum overflows)",
+                                 *lo, *hi));
+  }
 
   // the ISO 19906 anchors for the first cone (or the analysed structure, when it is a cone)
   const StructureScenario* cone = nullptr;

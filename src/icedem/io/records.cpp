@@ -34,13 +34,22 @@ double to_double(std::string_view s, const std::string& file, int line) {
   return v;
 }
 
-// Calls row(cells, line) for every non-empty line after the header; a line with another number
-// of values than the header's is an error naming the file and line.
+// Reads the header line; a file cut inside it (no line end) is an error naming the file.
+bool read_header(std::istream& in, const std::string& file, std::string& header) {
+  if (!std::getline(in, header)) return false;
+  if (in.eof()) throw InputError(file, 1, "", "the header is cut short (no line end)");
+  return true;
+}
+
+// Calls row(cells, line) for every line after the header. Every row is complete: a line with
+// another number of values than the header's, an empty line, or a last line without its line
+// end (a file cut inside a row) is an error naming the file and line.
 template <class Row>
 void for_each_row(std::istream& in, const std::string& file, std::size_t columns, Row&& row) {
   std::string line;
   for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
+    if (in.eof()) throw InputError(file, n, "", "the row is cut short (no line end)");
+    if (line.empty()) throw InputError(file, n, "", "an empty line where a row should be");
     const auto cells = split(line);
     if (cells.size() != columns) {
       throw InputError(file, n, "",
@@ -81,13 +90,16 @@ LoadRecord read_load_record(const std::string& forces_csv, const std::string& st
   std::ifstream in(forces_csv);
   if (!in) throw InputError(forces_csv, 0, "", "cannot open the load record");
   std::string header;
-  std::getline(in, header);
+  if (!read_header(in, forces_csv, header)) {
+    throw InputError(forces_csv, 1, "", "empty: not a forces.csv of icedem");
+  }
   const auto names = split(header);
   if (names.empty() || names[0] != "time_s") {
     throw InputError(forces_csv, 1, "", "not a forces.csv of icedem (no time_s column)");
   }
   std::size_t column = 0;
   LoadRecord r;
+  r.file = forces_csv;
   const std::string suffix = "_ice_load_N";
   for (std::size_t k = 1; k < names.size(); ++k) {
     const std::string_view n = names[k];
@@ -108,8 +120,31 @@ LoadRecord read_load_record(const std::string& forces_csv, const std::string& st
   const bool interval = column + 2 < names.size() &&
                         names[column + 1] == r.structure + "_ice_load_mean_N" &&
                         names[column + 2] == r.structure + "_ice_load_max_N";
+  // the rows' times: increasing, at most one output interval (the first gap's) apart; the row
+  // of a run's end (also where a resumed run was extended) may come sooner. A quarter of the
+  // interval covers the times' rounding (time_decimals resolve a tenth of a step) and finds a
+  // repeated, a missing or an out-of-order row.
+  double gap = 0.0;
   for_each_row(in, forces_csv, names.size(), [&](const auto& cells, int n) {
-    r.time.push_back(to_double(cells[0], forces_csv, n));
+    const double t = to_double(cells[0], forces_csv, n);
+    if (!r.time.empty()) {
+      const double prev = r.time.back(), d = t - prev;
+      if (!(d > 0.0)) {
+        throw InputError(forces_csv, n, "",
+                         fmt::format("time {} s does not follow {} s of the row before: the "
+                                     "rows are out of order or repeated",
+                                     cells[0], prev));
+      }
+      if (gap == 0.0) {
+        gap = d;
+      } else if (d > 1.25 * gap) {
+        throw InputError(forces_csv, n, "",
+                         fmt::format("time {} s is {:.6g} s after the row before, where the rows "
+                                     "are {:.6g} s apart: rows are missing",
+                                     cells[0], d, gap));
+      }
+    }
+    r.time.push_back(t);
     r.load.push_back(to_double(cells[column], forces_csv, n));
     if (interval) {
       r.interval_mean.push_back(to_double(cells[column + 1], forces_csv, n));
@@ -137,7 +172,7 @@ BreakRecord read_break_record(const std::string& breaks_csv) {
   if (!in) throw InputError(breaks_csv, 0, "", "cannot open the break record");
   std::string header;
   BreakRecord out;
-  if (!std::getline(in, header)) return out;  // an empty file: no bond has broken
+  if (!read_header(in, breaks_csv, header)) return out;  // an empty file: no bond has broken
   const auto names = split(header);
   const auto column = [&](std::string_view name) -> std::ptrdiff_t {
     const auto it = std::find(names.begin(), names.end(), name);
@@ -154,7 +189,14 @@ BreakRecord read_break_record(const std::string& breaks_csv) {
     const auto num = [&](std::ptrdiff_t c) {
       return to_double(cells[static_cast<std::size_t>(c)], breaks_csv, n);
     };
-    out.time.push_back(num(c_time));
+    const double t = num(c_time);
+    if (!out.time.empty() && t < out.time.back()) {
+      throw InputError(breaks_csv, n, "",
+                       fmt::format("time {} s is before {} s of the row before: the rows are "
+                                   "out of order",
+                                   cells[static_cast<std::size_t>(c_time)], out.time.back()));
+    }
+    out.time.push_back(t);
     out.x.push_back(num(c_x));
     out.y.push_back(num(c_y));
     const double bond = num(c_bond);
@@ -175,7 +217,7 @@ std::vector<std::vector<double>> read_csv_columns(const std::string& csv,
   std::ifstream in(csv);
   if (!in) return out;
   std::string header;
-  std::getline(in, header);
+  if (!read_header(in, csv, header)) return out;
   const auto columns = split(header);
   std::vector<std::size_t> at;
   for (const std::string& name : names) {

@@ -40,6 +40,7 @@ std::string forces_csv_row(double time, int time_decimals,
 
 // One structure's ice-load column of a forces.csv.
 struct LoadRecord {
+  std::string file;                // the forces.csv it was read from ("" when made in memory)
   std::string structure;           // the structure whose ice load it is
   std::vector<double> time, load;  // [s], [N] at the rows' instants
   // the interval means and maxima [N]; empty for a record written before they were kept
@@ -48,7 +49,9 @@ struct LoadRecord {
 };
 
 // Reads the `NAME_ice_load_N` column of forces.csv (the first structure's when `structure` is
-// empty) and, when the record has them, its interval mean and maximum.
+// empty) and, when the record has them, its interval mean and maximum. The record must be whole:
+// every row complete with its line end and finite values, the times increasing at one interval
+// (the last row, the run's end, may come sooner); else InputError names the file and line.
 LoadRecord read_load_record(const std::string& forces_csv, const std::string& structure);
 
 // ---- breaks.csv
@@ -68,7 +71,8 @@ struct BreakRecord {
   [[nodiscard]] std::size_t size() const { return time.size(); }
 };
 
-// Reads breaks.csv; an empty file is a record without breaks.
+// Reads breaks.csv; an empty file is a record without breaks. Rows are complete and in time
+// order (several in one step share its time); else InputError names the file and line.
 BreakRecord read_break_record(const std::string& breaks_csv);
 
 // The named columns of a CSV file written by icedem (peaks.csv, breaking.csv, ...): one vector
