@@ -157,11 +157,16 @@ add_output_test(cli.run_outputs "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run
          ${ICEDEM_VTK_PYTHON} ${ICEDEM_READ_VTP})
 add_output_test(cli.resume_identity "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
+# a completed run extended and stopped on its way: no stale status or analysis
+add_output_test(cli.resume_extension "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_extension.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-extension)
 # the same with scattered bond strengths (rebuilt from the resolved scenario on resume)
 add_output_test(cli.resume_identity_weibull "PASS$" bash
          ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_identity.sh $<TARGET_FILE:icedem> ${tiny_cone}
          ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-weibull --set bond.strength_distribution=weibull
          --set bond.weibull_modulus=5)
+add_output_test(cli.write_failure "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh
+         $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-write-failure)
 add_output_test(cli.non_finite_stops_cleanly "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/non_finite.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-non-finite)
 add_output_test(cli.set_before_and_after_the_scenario "length = 0\\.5[^#]*width = 0\\.3"

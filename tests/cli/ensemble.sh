@@ -38,6 +38,20 @@ before=$(md5sum "$work/a/run-001/forces.csv" "$work/a/ensemble.json")
 grep -q 'started\|resumed' "$work/again.err" && fail "a finished run ran again: $(cat "$work/again.err")"
 [ "$(md5sum "$work/a/run-001/forces.csv" "$work/a/ensemble.json")" = "$before" ] ||
   fail "resuming a finished ensemble changed it"
+# a completed run whose files were damaged since is not counted as completed: --resume checks
+# each one as `icedem run --resume` does, names the file and changes nothing
+for damage in "rm FILE" "truncate -s -10 FILE" "truncate -s +1 FILE"; do
+  rm -rf "$work/damaged" && cp -r "$work/a" "$work/damaged"
+  ${damage/FILE/$work/damaged/run-002/forces.csv}
+  before=$(cd "$work/damaged" && find . -type f | sort | xargs md5sum)
+  out=$("$icedem" ensemble --resume --out "$work/damaged" 2>&1 > /dev/null); rc=$?
+  [ "$rc" -eq 2 ] && printf '%s' "$out" |
+    grep -q "^icedem: error: option '--resume': run-002 says it completed, but .*run-002/forces.csv: " ||
+    fail "resume after '$damage' of a completed run's forces.csv: exit $rc: $out"
+  [ "$(cd "$work/damaged" && find . -type f | sort | xargs md5sum)" = "$before" ] ||
+    fail "a refused resume changed the ensemble ($damage)"
+done
+rm -rf "$work/damaged"
 # the statistics are those of the runs, with t_{0.975,2} = 4.302653
 python3 - "$work/a" <<'PY' || fail "statistics"
 import csv, json, math, sys

@@ -574,11 +574,9 @@ void save_checkpoint(const std::filesystem::path& path, const Simulation& sim,
   const std::uint64_t sum = fnv1a(w.buf);
   w.scalar(sum);
 
-  try {
-    write_file_atomic(path, w.buf);
-  } catch (const FileWriteError& e) {
-    fail(path, e.reason());
-  }
+  // a write that fails (a full disk) is an error of the machine, not of a checkpoint to read:
+  // FileWriteError names the file and the reason
+  write_file_atomic(path, w.buf);
 }
 
 std::string load_checkpoint(const std::filesystem::path& path, Simulation& sim) {

@@ -261,6 +261,17 @@ Ensemble plan_ensemble(const EnsembleOptions& o, const fs::path& out) {
                        "record to compare)");
     }
     if (o.resume) r.state = state_of(out / r.name, r.message);
+    if (r.state == EnsembleRunState::completed) {
+      // kept only if its files are those it completed with, as `icedem run --resume` checks
+      try {
+        IceRun::verify_completed(out / r.name);
+      } catch (const std::runtime_error& ex) {  // InputError, CheckpointError
+        throw InputError("", 0, "--resume",
+                         fmt::format("{} says it completed, but {}; delete its folder and resume "
+                                     "again to run it anew",
+                                     r.name, ex.what()));
+      }
+    }
     e.runs.push_back(std::move(r));
   }
   {  // realisations differ only where run.seed draws something

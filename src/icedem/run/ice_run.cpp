@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <system_error>
 #include <utility>
 
 #include "icedem/generate/bonding.hpp"
@@ -44,6 +46,15 @@ namespace {
 
 std::uint64_t steps_per(double interval, double dt) {
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+// Throws FileWriteError for `file` (open as f) when a write to it has failed: a record cut
+// short by a full disk stops the run with the file named, not silently.
+void check_written(std::FILE* f, const fs::path& file, int rc) {
+  if (rc < 0 || std::ferror(f) != 0) {
+    const int err = errno;
+    throw FileWriteError(file, err != 0 ? std::strerror(err) : "write error");
+  }
 }
 
 }  // namespace
@@ -208,17 +219,26 @@ Scenario IceRun::resumed_scenario(const fs::path& out, const std::vector<Overrid
   return load_scenario(resolved.string(), overrides);
 }
 
+namespace {
+
+InputError resolved_changed(const fs::path& out) {
+  return {(out / "scenario.resolved.toml").string(), 0, "",
+          "changed since the checkpoint was written (a resume may change only run.duration, "
+          "run.threads and output.progress_interval): start a new run instead"};
+}
+
+// The files the analysis of a run writes (analysis/load_analysis): stale once the run goes on.
+constexpr const char* analysis_files[] = {"peaks.csv", "psd.csv", "load.csv", "breaking.csv",
+                                          "analysis.json"};
+
+}  // namespace
+
 IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
   Model m = build_model(s);
   IceRun run(std::move(s), std::move(m), out, true);
   const fs::path ckpt = out / "checkpoint.bin";
   run.state_ = State::decode(load_checkpoint(ckpt, run.simulation()), ckpt.string());
-  if (run.state_.scenario_hash != scenario_hash(run.scenario_)) {
-    throw InputError((out / "scenario.resolved.toml").string(), 0, "",
-                     "changed since the checkpoint was written (a resume may change only "
-                     "run.duration, run.threads and output.progress_interval): start a new run "
-                     "instead");
-  }
+  if (run.state_.scenario_hash != scenario_hash(run.scenario_)) throw resolved_changed(out);
   const double dt = run.sim().dt();
   if (new_duration && std::ceil(run.scenario_.run.duration / dt - 1e-9) <
                           static_cast<double>(run.sim().step_count())) {
@@ -227,17 +247,53 @@ IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
                                  "to extend it",
                                  run.sim().time()));
   }
+  if (run.state_.max_load.size() != run.sim().structures.size()) {
+    throw CheckpointError(ckpt.string() + ": made for another number of structures");
+  }
+  run.set_cadence();
+  if (run.sim().step_count() < run.total_steps_) {
+    // the run goes on: the status first, then the files it describes change
+    for (const char* name : analysis_files) fs::remove(out / name);
+    run.t0_ = std::chrono::steady_clock::now();
+    run.write_summary(
+        "running", fmt::format("resumed at t = {:.4f} s (step {}) toward {:g} s", run.sim().time(),
+                               run.sim().step_count(), run.scenario_.run.duration));
+  }
   // a new duration is part of the scenario from now on (written once the checkpoint loaded)
   if (new_duration) {
     write_text_atomic(out / "scenario.resolved.toml",
                       resolved_toml(run.scenario_, icedem::version));
   }
-  if (run.state_.max_load.size() != run.sim().structures.size()) {
-    throw CheckpointError(ckpt.string() + ": made for another number of structures");
-  }
-  run.set_cadence();
   run.open_records();
   return run;
+}
+
+void IceRun::verify_completed(const fs::path& out) {
+  Scenario s = resumed_scenario(out, {});
+  Model m = build_model(s);
+  const fs::path ckpt = out / "checkpoint.bin";
+  const State st = State::decode(load_checkpoint(ckpt, *m.sim), ckpt.string());
+  if (st.scenario_hash != scenario_hash(s)) throw resolved_changed(out);
+  const auto total = static_cast<std::uint64_t>(std::ceil(s.run.duration / m.sim->dt() - 1e-9));
+  if (m.sim->step_count() < total) {
+    throw CheckpointError(
+        fmt::format("{}: holds the state at t = {:.6g} s, before the run's end "
+                    "at {:g} s, although summary.json says it completed",
+                    ckpt.string(), m.sim->time(), s.run.duration));
+  }
+  for (const auto& [name, bytes] :
+       {std::pair{"forces.csv", st.forces_bytes}, {"breaks.csv", st.breaks_bytes}}) {
+    const fs::path path = out / name;
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw InputError(path.string(), 0, "", "missing: the completed run wrote it");
+    if (size != bytes) {
+      throw InputError(path.string(), 0, "",
+                       fmt::format("{} bytes where the completed run wrote {}: it was cut or "
+                                   "edited",
+                                   size, bytes));
+    }
+  }
 }
 
 void IceRun::set_cadence() {
@@ -281,14 +337,22 @@ void IceRun::open_records() {
   if (!resumed_) {
     std::vector<std::string> names;
     for (const Structure& c : sim().structures) names.push_back(c.name);
-    std::fputs(forces_csv_header(names).c_str(), forces_);
-    std::fputs(breaks_csv_header, breaks_);
+    errno = 0;
+    check_written(forces_, fp, std::fputs(forces_csv_header(names).c_str(), forces_));
+    check_written(breaks_, bp, std::fputs(breaks_csv_header, breaks_));
   }
 }
 
 void IceRun::close_records() {
   if (forces_ != nullptr) std::fclose(std::exchange(forces_, nullptr));
   if (breaks_ != nullptr) std::fclose(std::exchange(breaks_, nullptr));
+}
+
+void IceRun::flush_records() {
+  for (const auto& [f, name] : {std::pair{forces_, "forces.csv"}, {breaks_, "breaks.csv"}}) {
+    errno = 0;
+    check_written(f, out_ / name, std::fflush(f) == 0 && ::fsync(fileno(f)) == 0 ? 0 : -1);
+  }
 }
 
 void IceRun::write_forces_row() {
@@ -299,12 +363,21 @@ void IceRun::write_forces_row() {
     loads_[k] = {now, l.mean(now), l.max(now), c.force, c.moment, c.contacts};
     l = LoadInterval{};
   }
-  std::fputs(forces_csv_row(sim().time(), time_decimals_, loads_, sim().breaks.size()).c_str(),
-             forces_);
+  errno = 0;
+  check_written(
+      forces_, out_ / "forces.csv",
+      std::fputs(forces_csv_row(sim().time(), time_decimals_, loads_, sim().breaks.size()).c_str(),
+                 forces_));
 }
 
 void IceRun::write_new_breaks() {
-  write_break_rows(breaks_, sim().breaks, state_.breaks_written);
+  errno = 0;
+  try {
+    write_break_rows(breaks_, sim().breaks, state_.breaks_written);
+  } catch (const std::system_error& e) {  // fmt's print
+    throw FileWriteError(out_ / "breaks.csv", e.code().message());
+  }
+  check_written(breaks_, out_ / "breaks.csv", 0);
   state_.breaks_written = sim().breaks.size();
 }
 
@@ -317,10 +390,7 @@ void IceRun::write_snapshot() {
 
 void IceRun::checkpoint() {
   // the CSV files reach the disk before the checkpoint that records their lengths
-  std::fflush(forces_);
-  std::fflush(breaks_);
-  ::fsync(fileno(forces_));
-  ::fsync(fileno(breaks_));
+  flush_records();
   state_.forces_bytes = static_cast<std::uint64_t>(std::ftell(forces_));
   state_.breaks_bytes = static_cast<std::uint64_t>(std::ftell(breaks_));
   State saved = state_;
@@ -559,7 +629,6 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
       if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) checkpoint();
       if (const int sig = stop ? stop() : 0; sig != 0) {
         checkpoint();
-        std::fflush(forces_);
         close_records();
         RunOutcome out{RunStatus::interrupted, sig,
                        fmt::format("stopped by signal {} at t = {:.4f} s (step {}); continue "
@@ -578,7 +647,7 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
     }
   } catch (const NonFiniteState& e) {
     // keep everything written so far and the last checkpoint (the state now is not finite)
-    std::fflush(forces_);
+    flush_records();
     close_records();
     write_summary("failed", e.what());
     return {RunStatus::failed, 0, e.what()};

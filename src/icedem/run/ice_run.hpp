@@ -113,8 +113,16 @@ class IceRun {
                                    const std::vector<Override>& overrides);
   // Continues the run in `out` from its checkpoint with the scenario from resumed_scenario;
   // `new_duration`: run.duration was changed (the run is extended). Throws InputError or
-  // CheckpointError when the checkpoint or the records do not fit the scenario.
+  // CheckpointError when the checkpoint or the records do not fit the scenario. A run that has
+  // steps left loses its earlier analysis files and its summary.json says "running" (written
+  // before the new duration), so that a run killed on its way never shows the status and the
+  // analysis of its shorter self beside its longer records.
   static IceRun resume(Scenario s, const std::filesystem::path& out, bool new_duration);
+  // Checks the folder of a run that says it completed as a resume would: its resolved scenario
+  // against its checkpoint, the checkpoint at the run's end, and forces.csv and breaks.csv at
+  // exactly the lengths the checkpoint recorded. Throws InputError or CheckpointError naming the
+  // file that does not fit.
+  static void verify_completed(const std::filesystem::path& out);
 
   IceRun(IceRun&&) noexcept;
   IceRun& operator=(IceRun&&) = delete;
@@ -169,6 +177,8 @@ class IceRun {
   void set_cadence();
   void open_records();
   void close_records();
+  // Flushes both records to the disk; throws FileWriteError naming the one that failed.
+  void flush_records();
   void write_forces_row();
   void write_new_breaks();
   void write_snapshot();
