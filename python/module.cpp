@@ -3,6 +3,7 @@
 // numpy arrays, and the command line's run, analysis, report and calibration into folders. The
 // step loop stays C++: the GIL is released while stepping and taken back only for progress
 // callbacks and, a few times a second, to let Python see Ctrl-C.
+#include <fmt/format.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -193,6 +194,11 @@ py::array view(const std::vector<double>& v, const py::object& owner) {
 class PySimulation {
  public:
   PySimulation(Scenario s, int threads) : scenario_(std::move(s)) {
+    // the command line's --threads range (libgomp ends the process when it cannot make them)
+    if (threads < -1 || threads > 1024) {
+      throw icedem::InputError("", 0, "threads",
+                               fmt::format("{} is outside [0, 1024] (0: all cores)", threads));
+    }
     if (scenario_.kind != icedem::ScenarioKind::ice_structure) {
       throw icedem::InputError(scenario_.file, 0, "kind",
                                "a Simulation steps an ice_structure scenario; run a "
@@ -286,6 +292,13 @@ PYBIND11_MODULE(_core, m) {
       err.attr("file") = e.file().empty() ? py::object(py::none()) : py::object(py::str(e.file()));
       err.attr("line") = e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none());
       err.attr("key") = e.key().empty() ? py::object(py::none()) : py::object(py::str(e.key()));
+      PyErr_SetObject(input_error.ptr(), err.ptr());
+    } catch (const icedem::CheckpointError& e) {
+      // a damaged or mismatching checkpoint is bad input, as on the command line (exit 2)
+      py::object err = py::handle(input_error.ptr())(e.what());
+      err.attr("file") = py::none();
+      err.attr("line") = py::none();
+      err.attr("key") = py::none();
       PyErr_SetObject(input_error.ptr(), err.ptr());
     }
   });
@@ -582,6 +595,9 @@ PYBIND11_MODULE(_core, m) {
         q.ratio_key = "diameter_ratio";
         q.packing_key = "packing";
         q.fit_key = "fit";
+        q.flexural_key = "flexural_strength";
+        q.dispersion_key = "size_dispersion";
+        q.weibull_key = "weibull_modulus";
         return json_loads(icedem::bond_strength_answer(q).dump());
       },
       py::arg("flexural_strength"), py::arg("diameter_ratio"), py::arg("packing") = "square",

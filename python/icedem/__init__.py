@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 import tempfile
 from typing import Any, Callable, Mapping, Optional, Union
@@ -48,13 +49,21 @@ def _bad_input(key: str, what: str) -> InputError:
     return err
 
 
+def _is_bool(value: Any) -> bool:
+    """A bool, Python's or numpy's (numpy.bool_ is not a subclass of bool)."""
+    return isinstance(value, bool) or type(value).__name__ == "bool_"
+
+
 def _toml_value(value: Any, key: str) -> str:
-    """A Python value as a TOML value (the text of a --set override)."""
-    if isinstance(value, bool):
+    """A Python value as a TOML value (the text of a --set override). numpy's scalars count as
+    the numbers they hold (numpy.int64 as an integer, numpy.float32 as a float), numpy arrays
+    as lists."""
+    if _is_bool(value):
         return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        value = float(value)
         if math.isnan(value):
             return "nan"
         if math.isinf(value):
@@ -62,6 +71,8 @@ def _toml_value(value: Any, key: str) -> str:
         return repr(value)
     if isinstance(value, str):
         return json.dumps(value)  # a JSON string is a TOML basic string
+    if type(value).__name__ == "ndarray":
+        value = value.tolist()
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v, key) for v in value) + "]"
     raise _bad_input(key, f"cannot be given as {type(value).__name__} (use a number, a string, "
@@ -129,19 +140,59 @@ def scenario(source: Union[PathLike, Mapping[str, Any], Scenario],
         return Scenario.parse(source.toml, source.file or "<scenario>", _overrides(overrides))
     ov = _overrides(overrides)
     if isinstance(source, Mapping):
-        sc = Scenario.parse(_dict_to_toml(_nested(source)), "<dict>", ov)
+        try:
+            sc = Scenario.parse(_dict_to_toml(_nested(source)), _DICT, ov)
+        except InputError as err:
+            raise _without_dict_line(err) from None
     else:
         sc = Scenario.load(os.fspath(source), ov)
     sc._origin = (source, dict(overrides or {}))
     return sc
 
 
+_DICT = "<dict>"  # the name of the TOML text a scenario dict is written as
+
+
+def _without_dict_line(err: InputError) -> InputError:
+    """An error about a scenario dict without the line of the TOML text it was written as (a
+    line the user never sees): "scenario dict: key 'ice.width': ..." instead of "<dict>:4: ..."."""
+    text = str(err)
+    if err.file != _DICT:
+        return err
+    prefix = _DICT + (f":{err.line}" if err.line else "") + ": "
+    if text.startswith(prefix):
+        text = text[len(prefix):]
+    out = InputError("scenario dict: " + text)
+    out.file, out.line, out.key = "scenario dict", None, err.key
+    return out
+
+
+def _threads(threads: Any) -> int:
+    """A thread count as the command line's --threads takes it: an integer from 0 (all cores)
+    to 1024 (numpy integers too); None: the scenario's (-1)."""
+    if threads is None:
+        return -1
+    if _is_bool(threads) or not isinstance(threads, numbers.Integral):
+        raise _bad_input("threads", f"must be an integer from 0 (all cores) to 1024, not "
+                                    f"{threads!r}")
+    if not 0 <= int(threads) <= 1024:
+        raise _bad_input("threads", f"{int(threads)} is outside [0, 1024] (0: all cores)")
+    return int(threads)
+
+
+def _number(value: Any, key: str) -> float:
+    """A finite real number (numpy's scalars too); a string, a bool, NaN or infinity is refused."""
+    if _is_bool(value) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
+        raise _bad_input(key, f"must be a finite number, not {value!r}")
+    return float(value)
+
+
 def _run_overrides(duration: Optional[float], threads: Optional[int]) -> dict:
     extra: dict = {}
     if duration is not None:
-        extra["run.duration"] = float(duration)
+        extra["run.duration"] = _number(duration, "duration")
     if threads is not None:
-        extra["run.threads"] = int(threads)
+        extra["run.threads"] = _threads(threads)
     return extra
 
 
@@ -163,13 +214,16 @@ class Simulation(_core.Simulation):
 
     def __init__(self, source: Union[PathLike, Mapping[str, Any], Scenario],
                  overrides: Optional[Mapping[str, Any]] = None, threads: Optional[int] = None):
-        super().__init__(scenario(source, overrides), -1 if threads is None else int(threads))
+        super().__init__(scenario(source, overrides), _threads(threads))
 
     @classmethod
     def from_run(cls, dir: PathLike, threads: Optional[int] = None) -> "Simulation":
         """The simulation of a run folder at its last checkpoint (the end of a completed run):
         the model of its scenario.resolved.toml with the state of its checkpoint.bin."""
         folder = os.fspath(dir)
+        for name in ("scenario.resolved.toml", "checkpoint.bin"):
+            if not os.path.isfile(os.path.join(folder, name)):
+                raise _bad_input("dir", f"'{folder}' holds no run to continue (no {name})")
         sim = cls(os.path.join(folder, "scenario.resolved.toml"), threads=threads)
         sim.load_checkpoint(os.path.join(folder, "checkpoint.bin"))
         return sim
@@ -270,16 +324,38 @@ def bond_strength(flexural_strength: float, diameter_ratio: float, *, packing: s
     ``diameter_ratio`` (``icedem calibrate bond-strength``): Eq. 6 with a sweep's fit.json or the
     built-in fit of the packing and scatter. Returns the command's JSON as a dict
     (bond_strength_Pa, fitted_flexural_strength_Pa, the fit)."""
-    return _core.bond_strength(float(flexural_strength), float(diameter_ratio), packing,
-                               float(size_dispersion), float(weibull_modulus),
+    return _core.bond_strength(_number(flexural_strength, "flexural_strength"),
+                               _number(diameter_ratio, "diameter_ratio"), packing,
+                               _number(size_dispersion, "size_dispersion"),
+                               _number(weibull_modulus, "weibull_modulus"),
                                None if fit is None else os.fspath(fit))
 
 
-def calibrate_sweep(out: PathLike, *, sizes=(), ratios=(), seeds=(),
+def _list(values: Any, key: str, item: Callable[[Any, str], Any]) -> list:
+    """A sweep's list argument: None for the command's default ([] to the core), else a
+    non-empty list of valid items."""
+    if values is None:
+        return []
+    values = list(values)
+    if not values:
+        raise _bad_input(key, "give at least one value (None: the default)")
+    return [item(v, key) for v in values]
+
+
+def _seed(value: Any, key: str) -> int:
+    if _is_bool(value) or not isinstance(value, numbers.Integral) or int(value) < 0:
+        raise _bad_input(key, f"a seed is an integer of 0 or more, not {value!r}")
+    return int(value)
+
+
+def calibrate_sweep(out: PathLike, *, sizes=None, ratios=None, seeds=None,
                     overrides: Optional[Mapping[str, Any]] = None, jobs: int = 0,
                     force: bool = False) -> dict:
     """The bond-strength calibration sweep (``icedem calibrate sweep --no-plot``): bending tests
-    over sizes, D/h ratios and seeds into ``out``; returns its fit.json as a dict."""
-    return _core.calibrate_sweep(os.fspath(out), [float(s) for s in sizes],
-                                 [float(r) for r in ratios], [int(s) for s in seeds],
+    over sizes, D/h ratios and seeds into ``out`` (None: the command's defaults; an empty list is
+    refused); returns its fit.json as a dict."""
+    if _is_bool(jobs) or not isinstance(jobs, numbers.Integral) or not 0 <= int(jobs) <= 1024:
+        raise _bad_input("jobs", f"must be an integer from 0 (all cores) to 1024, not {jobs!r}")
+    return _core.calibrate_sweep(os.fspath(out), _list(sizes, "sizes", _number),
+                                 _list(ratios, "ratios", _number), _list(seeds, "seeds", _seed),
                                  _overrides(overrides), int(jobs), force)

@@ -173,3 +173,44 @@ def test_bending_test_gives_the_beams_strength(tmp_path):
     assert same["flexural_strength_Pa"] == r["flexural_strength_Pa"]
     with pytest.raises(icedem.InputError):
         icedem.bending_test(SMALL_CONE)
+
+
+def test_bond_strength_checks_its_inputs_as_the_command_does():
+    for args, key in (((-1, 1.0), "flexural_strength"), ((0.0, 1.0), "flexural_strength"),
+                      ((math.nan, 1.0), "flexural_strength"), ((math.inf, 1.0), "flexural_strength"),
+                      ((60.6e3, math.nan), "diameter_ratio")):
+        with pytest.raises(icedem.InputError) as info:
+            icedem.bond_strength(*args)
+        assert info.value.key == key, args
+    with pytest.raises(icedem.InputError) as info:
+        icedem.bond_strength(60.6e3, 1.0, weibull_modulus=-1)
+    assert info.value.key == "weibull_modulus"
+    with pytest.raises(icedem.InputError) as info:
+        icedem.bond_strength(60.6e3, 1.0, size_dispersion=0.9)
+    assert info.value.key == "size_dispersion"
+    r = cli("calibrate", "bond-strength", "--flexural-strength=-1 kPa", "--diameter-ratio", "1",
+            check=False)
+    assert r.returncode == 2 and "option '--flexural-strength'" in r.stderr
+
+
+def test_calibrate_sweep_refuses_empty_lists_and_bad_seeds(tmp_path):
+    for kwargs, key in (({"sizes": []}, "sizes"), ({"ratios": []}, "ratios"),
+                        ({"seeds": []}, "seeds"), ({"seeds": [1.5]}, "seeds"),
+                        ({"sizes": [math.nan]}, "sizes"), ({"jobs": 5000}, "jobs")):
+        with pytest.raises(icedem.InputError) as info:
+            icedem.calibrate_sweep(tmp_path / "sweep", **kwargs)
+        assert info.value.key == key, kwargs
+    assert not (tmp_path / "sweep").exists()
+
+
+def test_from_run_without_a_checkpoint_is_bad_input(tmp_path):
+    with pytest.raises(icedem.InputError) as info:
+        icedem.Simulation.from_run(tmp_path)
+    assert "holds no run" in str(info.value)
+    # a damaged checkpoint too (the command line's exit 2)
+    out = tmp_path / "run"
+    icedem.run(SMALL_CONE, out, dict(SMALL, **{"run.duration": 0.01}))
+    (out / "checkpoint.bin").write_bytes(b"not a checkpoint")
+    with pytest.raises(icedem.InputError) as info:
+        icedem.Simulation.from_run(out)
+    assert "checkpoint.bin" in str(info.value)

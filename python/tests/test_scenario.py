@@ -104,3 +104,43 @@ def test_missing_file():
     with pytest.raises(icedem.InputError) as info:
         icedem.scenario("no-such-scenario.toml")
     assert "no-such-scenario.toml" in str(info.value)
+
+
+def test_numpy_scalars_are_the_numbers_they_hold():
+    np = pytest.importorskip("numpy")
+    sc = icedem.scenario(SMALL_CONE, {"ice.width": np.float32(0.5), "run.seed": np.int64(7),
+                                      "ice.length": np.float64(0.75)})
+    data = tomllib.loads(sc.toml)
+    assert data["ice"]["width"] == pytest.approx(0.5)
+    assert data["ice"]["length"] == 0.75
+    assert data["run"]["seed"] == 7
+    # in a dict scenario too, and a numpy array as a list
+    with open(SMALL_CONE, "rb") as f:
+        tables = tomllib.load(f)
+    tables["ice"]["width"] = np.float32(0.5)
+    data = tomllib.loads(icedem.scenario(tables).toml)
+    assert data["ice"]["width"] == pytest.approx(0.5)
+    position = tomllib.loads(icedem.scenario(SMALL_CONE).toml)["structure"]["position"]
+    moved = np.array(position) + np.array([0.0, 0.05, 0.0])
+    data = tomllib.loads(icedem.scenario(SMALL_CONE, {"structure.position": moved}).toml)
+    assert data["structure"]["position"] == pytest.approx(moved.tolist())
+
+
+def test_errors_of_a_dict_scenario_cite_no_line_of_its_toml_text():
+    with open(SMALL_CONE, "rb") as f:
+        tables = tomllib.load(f)
+    tables["ice"]["width"] = -0.4
+    with pytest.raises(icedem.InputError) as info:
+        icedem.scenario(tables)
+    err = info.value
+    assert str(err).startswith("scenario dict: key 'ice.width': must be positive"), str(err)
+    assert "<dict>" not in str(err)
+    assert (err.file, err.line, err.key) == ("scenario dict", None, "ice.width")
+
+
+def test_non_finite_values_are_refused_by_key():
+    for value in (float("nan"), float("inf"), -float("inf")):
+        with pytest.raises(icedem.InputError) as info:
+            icedem.scenario(SMALL_CONE, {"structure.velocity": value})
+        assert info.value.key == "structure.velocity"
+        assert "not finite" in str(info.value)

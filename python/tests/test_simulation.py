@@ -140,3 +140,16 @@ def test_a_bending_scenario_is_not_a_simulation():
     with pytest.raises(icedem.InputError) as info:
         icedem.Simulation(SMALL_CONE.parent / "three-point-bending.toml")
     assert info.value.key == "kind"
+
+
+def test_threads_are_checked_as_the_command_line_checks_them():
+    sc = icedem.scenario(SMALL_CONE, {"ice.length": 0.5, "ice.width": 0.3})
+    for bad in (5000, -2, 1025, "2", 2.7, True):
+        with pytest.raises(icedem.InputError) as info:
+            icedem.Simulation(sc, threads=bad)
+        assert info.value.key == "threads", bad
+    # the compiled class checks the range itself
+    with pytest.raises(icedem.InputError) as info:
+        icedem._core.Simulation(sc, 5000)
+    assert "5000 is outside [0, 1024]" in str(info.value)
+    assert icedem.Simulation(sc, threads=np.int64(1)).particle_count > 0

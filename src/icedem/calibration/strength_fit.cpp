@@ -276,8 +276,21 @@ const StrengthFit* find_builtin_fit_file(std::string_view name) {
 }
 
 nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q) {
+  if (!(q.flexural_strength > 0.0) || !std::isfinite(q.flexural_strength)) {
+    throw InputError("", 0, q.flexural_key,
+                     fmt::format("must be a positive stress, not {} Pa", q.flexural_strength));
+  }
   if (!(q.diameter_ratio > 0.0) || !std::isfinite(q.diameter_ratio)) {
     throw InputError("", 0, q.ratio_key, "must be a positive number D/h");
+  }
+  if (!(q.size_dispersion >= 0.0 && q.size_dispersion <= 0.5)) {
+    throw InputError("", 0, q.dispersion_key,
+                     fmt::format("{} is outside [0, 0.5]", q.size_dispersion));
+  }
+  if (!(q.weibull_modulus >= 0.0) || !std::isfinite(q.weibull_modulus)) {
+    throw InputError(
+        "", 0, q.weibull_key,
+        fmt::format("must be 0 (identical bonds) or a Weibull modulus, not {}", q.weibull_modulus));
   }
   const std::string distribution = q.weibull_modulus > 0.0 ? "weibull" : "constant";
   StrengthFit fit;

@@ -94,11 +94,14 @@ struct BondStrengthQuery {
   double weibull_modulus = 0.0;  // 0: identical bonds
   // how the inputs are named in errors (the command line's options unless a caller says else)
   std::string ratio_key = "--diameter-ratio", packing_key = "--packing", fit_key = "--fit";
+  std::string flexural_key = "--flexural-strength", dispersion_key = "--size-dispersion",
+              weibull_key = "--weibull-modulus";
 };
 
 // The answer as JSON: bond_strength_Pa, the inputs, the fitted sigma_f at the ratio, the rule and
-// the fit used. Throws InputError (naming the query's keys) for a ratio outside the fit's tests,
-// settings without a built-in fit, or a fit file that cannot be read.
+// the fit used. Throws InputError (naming the query's keys) for a strength that is not a
+// positive finite stress, a ratio, dispersion or modulus out of range, a ratio outside the fit's
+// tests, settings without a built-in fit, or a fit file that cannot be read.
 nlohmann::ordered_json bond_strength_answer(const BondStrengthQuery& q);
 
 }  // namespace icedem
