@@ -71,6 +71,19 @@ damaged "with a row deleted" "forces.csv:100: time .* s is 0.00199[0-9]* s after
 damaged "with an empty line" "forces.csv:80: an empty line where a row should be" sed '80s/.*//'
 damaged "with a value too large to analyse" "forces.csv: loads from .* N to 1e\+308 N are too large to analyse" awk -F, -v OFS=, 'NR == 200 { $3 = "1e308" } 1'
 damaged "with a value that is not finite" "forces.csv:200: 'nan' is not a finite number" awk -F, -v OFS=, 'NR == 200 { $3 = "nan" } 1'
+# a reference whose figures are not finite, negative or zero, or a range upside down, is refused
+# with its file, line and key
+for change in "s/^max_force_N = 247.06/max_force_N = nan/|:6: key 'measured.max_force_N': value is not finite" \
+              "s/^mean_peak_force_N = 165.86/mean_peak_force_N = inf/|:7: key 'measured.mean_peak_force_N': value is not finite" \
+              "s/^max_force_N = 247.06/max_force_N = 0/|:6: key 'measured.max_force_N': must be positive" \
+              "s/^psd_peak_frequency_Hz = 1.0/psd_peak_frequency_Hz = -1/|:10: key 'measured.psd_peak_frequency_Hz': must not be negative" \
+              "s/^peak_force_range_N = \[100.0, 200.0\]/peak_force_range_N = [200.0, 100.0]/|:8: key 'measured.peak_force_range_N': \[200, 100\] is not a range"; do
+  sed -e "${change%%|*}" "$reference" > "$work-reference.toml"
+  out=$("$icedem" analyze "$work" --reference "$work-reference.toml" 2>&1); rc=$?
+  [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q -- "reference.toml${change#*|}" ||
+    fail "a reference changed by '${change%%|*}': exit $rc: $out"
+done
+rm -f "$work-reference.toml"
 # a low-pass at or above the record's Nyquist frequency (about 500 Hz for rows every 1 ms) is refused
 out=$("$icedem" analyze "$work" --set analysis.lowpass_frequency=600 2>&1); rc=$?
 [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "key 'analysis.lowpass_frequency': 600 Hz is not below the record's Nyquist frequency, 50[0-9.]* Hz" ||

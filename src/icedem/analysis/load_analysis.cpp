@@ -32,14 +32,32 @@ nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysi
     throw InputError(file, static_cast<int>(e.source().begin.line), "",
                      fmt::format("malformed TOML: {}", e.description()));
   }
+  // every figure is a finite number, of 0 or more (a force, a frequency, an interval)
+  const auto refuse = [&](const toml::node& n, const std::string& key, const std::string& what) {
+    throw InputError(file, static_cast<int>(n.source().begin.line), key, what);
+  };
+  const auto checked = [&](const toml::node& n, const std::string& key) {
+    const std::optional<double> v = n.value<double>();
+    if (!v) refuse(n, key, "expected a number");
+    if (!std::isfinite(*v)) refuse(n, key, "value is not finite");
+    if (*v < 0.0) refuse(n, key, fmt::format("must not be negative, found {}", *v));
+    return *v;
+  };
   const auto figure = [&](const char* section, const char* key) -> std::optional<double> {
-    return t[section][key].value<double>();
+    const toml::node* n = t[section][key].node();
+    if (n == nullptr) return std::nullopt;
+    return checked(*n, fmt::format("{}.{}", section, key));
   };
   const auto measured_max = figure("measured", "max_force_N");
   const auto measured_mean = figure("measured", "mean_peak_force_N");
   if (!measured_max || !measured_mean) {
     throw InputError(file, 0, "measured",
                      "a reference needs [measured] max_force_N and mean_peak_force_N");
+  }
+  for (const auto& [key, v] : {std::pair{"measured.max_force_N", *measured_max},
+                               {"measured.mean_peak_force_N", *measured_mean}}) {
+    if (!(v > 0.0))
+      refuse(*t.at_path(key).node(), key, "must be positive (the ratio divides by it)");
   }
   nlohmann::json j;
   j["file"] = fs::path(file).filename().string();
@@ -50,8 +68,9 @@ nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysi
   if (const auto f = figure("measured", "psd_peak_frequency_Hz")) j["psd_peak_frequency_Hz"] = *f;
   for (const char* range : {"peak_force_range_N", "peak_interval_range_s"}) {
     if (const toml::array* r = t["measured"][range].as_array(); r != nullptr && r->size() == 2) {
-      const double lo = r->get(0)->value<double>().value_or(NAN);
-      const double hi = r->get(1)->value<double>().value_or(NAN);
+      const std::string key = fmt::format("measured.{}", range);
+      const double lo = checked(*r->get(0), key), hi = checked(*r->get(1), key);
+      if (lo > hi) refuse(*r, key, fmt::format("[{}, {}] is not a range (low, high)", lo, hi));
       j[range] = {lo, hi};
       const bool forces = std::string_view(range) == "peak_force_range_N";
       std::size_t inside = 0, total = 0;
