@@ -12,8 +12,11 @@ option(ICEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(ICEDEM_BUILD_TESTS "Build the test suite" ON)
 option(ICEDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(ICEDEM_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
+# libFuzzer targets of the readers (fuzz/, docs/fuzzing.md): clang with -fsanitize=fuzzer,
+# address and undefined; the `fuzz` preset sets it
+option(ICEDEM_FUZZ "Build the fuzz targets (clang, libFuzzer, ASan + UBSan)" OFF)
 # the Python module (python/): not in sanitizer builds (an interpreter cannot load their runtime)
-if(ICEDEM_SANITIZE)
+if(ICEDEM_SANITIZE OR ICEDEM_FUZZ)
   set(python_default OFF)
 else()
   set(python_default ON)
@@ -45,6 +48,15 @@ target_compile_options(icedem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        $<$<BOOL:${ICEDEM_WERROR}>:-Werror>)
 if(ICEDEM_SANITIZE)
   target_compile_options(icedem_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(ICEDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ICEDEM_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # the library is instrumented for coverage; the targets link libFuzzer's main (fuzz/)
+  target_compile_options(icedem_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(icedem_warnings INTERFACE -fsanitize=address,undefined)
 endif()
@@ -149,7 +161,7 @@ target_compile_options(icedem_core PRIVATE -fno-math-errno)
 # GCC 12 takes the "undefined" source vector of its AVX-512 intrinsics for an uninitialised one
 set_source_files_properties(src/icedem/engine/simulation.cpp src/icedem/engine/water_loads.cpp
                             PROPERTIES COMPILE_OPTIONS
-                            -Wno-maybe-uninitialized)
+                            $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3
                       PRIVATE icedem_warnings ${ICEDEM_MPFR} ${ICEDEM_GMP})
@@ -177,4 +189,8 @@ if(ICEDEM_BUILD_TESTS)
 endif()
 if(ICEDEM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ICEDEM_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

@@ -592,7 +592,6 @@ void record_lines(const toml::table& t, const std::string& prefix,
 
 // Inserts an override at its dotted path, creating tables on the way.
 void apply_override(toml::table& root, const Override& o, const std::string& key) {
-  toml::node_view<toml::node> parsed;
   toml::table holder;
   try {
     holder = toml::parse("v = " + o.value);
