@@ -1,13 +1,13 @@
 #include "icedem/analysis/load_analysis.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -470,39 +470,43 @@ nlohmann::json load_analysis_json(const LoadAnalysis& a, const Scenario& s) {
 
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s) {
   const fs::path out = dir;
-  {
-    auto p = fmt::output_file((out / "peaks.csv").string());
-    p.print("time_s,force_N,interval_s\n");
-    for (std::size_t k = 0; k < a.peaks.size(); ++k) {
-      if (k == 0) {
-        p.print("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
-      } else {
-        p.print("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
-                a.peaks[k].time - a.peaks[k - 1].time);
-      }
+  // every file through the atomic writer: a run stopped while they are written leaves the
+  // previous complete file or none, never a part of one
+  fmt::memory_buffer b;
+  const auto write = [&](const char* name) {
+    write_file_atomic(out / name, std::string_view(b.data(), b.size()));
+    b.clear();
+  };
+  const auto add = [&b]<class... T>(fmt::format_string<T...> f, T&&... args) {
+    fmt::format_to(std::back_inserter(b), f, std::forward<T>(args)...);
+  };
+  add("time_s,force_N,interval_s\n");
+  for (std::size_t k = 0; k < a.peaks.size(); ++k) {
+    if (k == 0) {
+      add("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
+    } else {
+      add("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
+          a.peaks[k].time - a.peaks[k - 1].time);
     }
   }
-  {
-    auto p = fmt::output_file((out / "load.csv").string());
-    p.print("time_s,ice_load_N,filtered_N\n");
-    for (std::size_t k = 0; k < a.time.size(); ++k) {
-      p.print("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
-    }
+  write("peaks.csv");
+  add("time_s,ice_load_N,filtered_N\n");
+  for (std::size_t k = 0; k < a.time.size(); ++k) {
+    add("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
   }
-  {
-    auto p = fmt::output_file((out / "psd.csv").string());
-    p.print("frequency_Hz,psd_N2_per_Hz\n");
-    for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
-      p.print("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
-    }
+  write("load.csv");
+  add("frequency_Hz,psd_N2_per_Hz\n");
+  for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
+    add("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
   }
+  write("psd.csv");
   if (a.breaking) {
-    auto p = fmt::output_file((out / "breaking.csv").string());
-    p.print("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
+    add("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
     for (const BreakingEvent& e : a.breaking->events) {
-      p.print("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
-              std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
+      add("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
+          std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
     }
+    write("breaking.csv");
   }
   const nlohmann::json j = load_analysis_json(a, s);
   write_text_atomic(out / "analysis.json", j.dump(2) + "\n");
