@@ -98,5 +98,8 @@ expect "scenario.resolved.toml: changed since the checkpoint" run --resume --out
 cp -r "$work/previous" "$work/cut"
 head -c 100 "$work/previous/forces.csv" > "$work/cut/forces.csv"
 expect "forces.csv: shorter than the .* bytes it had at the checkpoint" run --resume --out "$work/cut" --duration 0.02
+# and the refused resume changed nothing: the status and the files of the run stand
+cmp -s "$work/cut/summary.json" "$work/previous/summary.json" && [ "$(ls "$work/cut")" = "$(ls "$work/previous")" ] ||
+  { echo "FAIL: a refused resume changed the run's summary or analysis"; failures=$((failures + 1)); }
 [ "$failures" -eq 0 ] && echo PASS
 exit "$failures"

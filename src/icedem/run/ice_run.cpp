@@ -251,6 +251,7 @@ IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
     throw CheckpointError(ckpt.string() + ": made for another number of structures");
   }
   run.set_cadence();
+  run.check_records();  // a refused resume changes nothing in the folder
   if (run.sim().step_count() < run.total_steps_) {
     // the run goes on: the status first, then the files it describes change
     for (const char* name : analysis_files) fs::remove(out / name);
@@ -311,19 +312,24 @@ void IceRun::set_cadence() {
 // ---------------------------------------------------------------------------------------------
 // the records
 
+void IceRun::check_records() const {
+  for (const auto& [name, bytes] :
+       {std::pair{"forces.csv", state_.forces_bytes}, {"breaks.csv", state_.breaks_bytes}}) {
+    const fs::path path = out_ / name;
+    if (!fs::exists(path) || fs::file_size(path) < bytes) {
+      throw InputError(path.string(), 0, "",
+                       fmt::format("shorter than the {} bytes it had at the checkpoint: it was "
+                                   "cut or edited, so the run cannot be continued",
+                                   bytes));
+    }
+  }
+}
+
 void IceRun::open_records() {
   const fs::path fp = out_ / "forces.csv", bp = out_ / "breaks.csv";
   if (snapshot_every_ > 0) fs::create_directories(out_ / "snapshots");
   if (resumed_) {
-    for (const auto& [path, bytes] :
-         {std::pair{fp, state_.forces_bytes}, {bp, state_.breaks_bytes}}) {
-      if (!fs::exists(path) || fs::file_size(path) < bytes) {
-        throw InputError(path.string(), 0, "",
-                         fmt::format("shorter than the {} bytes it had at the checkpoint: it was "
-                                     "cut or edited, so the run cannot be continued",
-                                     bytes));
-      }
-    }
+    check_records();
     // drop whatever was written after the checkpoint: the resumed run writes it again
     fs::resize_file(fp, state_.forces_bytes);
     fs::resize_file(bp, state_.breaks_bytes);

@@ -179,6 +179,8 @@ class IceRun {
   void close_records();
   // Flushes both records to the disk; throws FileWriteError naming the one that failed.
   void flush_records();
+  // Throws InputError when a record of a resumed run is shorter than at its checkpoint.
+  void check_records() const;
   void write_forces_row();
   void write_new_breaks();
   void write_snapshot();
