@@ -3,6 +3,7 @@
 // numpy arrays, and the command line's run, analysis, report and calibration into folders. The
 // step loop stays C++: the GIL is released while stepping and taken back only for progress
 // callbacks and, a few times a second, to let Python see Ctrl-C.
+#include <fmt/format.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -37,6 +38,11 @@ namespace py = pybind11;
 namespace fs = std::filesystem;
 
 namespace {
+
+// A finite number as a Python float, anything else as None (the statistics' "not known").
+py::object number_or_none(double v) {
+  return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+}
 
 using icedem::Scenario;
 
@@ -193,6 +199,11 @@ py::array view(const std::vector<double>& v, const py::object& owner) {
 class PySimulation {
  public:
   PySimulation(Scenario s, int threads) : scenario_(std::move(s)) {
+    // the command line's --threads range (libgomp ends the process when it cannot make them)
+    if (threads < -1 || threads > 1024) {
+      throw icedem::InputError("", 0, "threads",
+                               fmt::format("{} is outside [0, 1024] (0: all cores)", threads));
+    }
     if (scenario_.kind != icedem::ScenarioKind::ice_structure) {
       throw icedem::InputError(scenario_.file, 0, "kind",
                                "a Simulation steps an ice_structure scenario; run a "
@@ -286,6 +297,13 @@ PYBIND11_MODULE(_core, m) {
       err.attr("file") = e.file().empty() ? py::object(py::none()) : py::object(py::str(e.file()));
       err.attr("line") = e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none());
       err.attr("key") = e.key().empty() ? py::object(py::none()) : py::object(py::str(e.key()));
+      PyErr_SetObject(input_error.ptr(), err.ptr());
+    } catch (const icedem::CheckpointError& e) {
+      // a damaged or mismatching checkpoint is bad input, as on the command line (exit 2)
+      py::object err = py::handle(input_error.ptr())(e.what());
+      err.attr("file") = py::none();
+      err.attr("line") = py::none();
+      err.attr("key") = py::none();
       PyErr_SetObject(input_error.ptr(), err.ptr());
     }
   });
@@ -511,18 +529,15 @@ PYBIND11_MODULE(_core, m) {
       "mean_interval",
       [](const std::vector<double>& values, double level) {
         const icedem::SampleSummary r = icedem::summarize_sample(values, level);
-        const auto num = [](double v) {
-          return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
-        };
         py::dict d;
         d["n"] = r.n;
         d["missing"] = r.missing;
-        d["mean"] = num(r.mean);
-        d["sd"] = num(r.std_dev);
+        d["mean"] = number_or_none(r.mean);
+        d["sd"] = number_or_none(r.std_dev);
         d["level"] = r.level;
-        d["half_width"] = num(r.half_width);
-        d["low"] = num(r.low);
-        d["high"] = num(r.high);
+        d["half_width"] = number_or_none(r.half_width);
+        d["low"] = number_or_none(r.low);
+        d["high"] = number_or_none(r.high);
         return d;
       },
       py::arg("values"), py::arg("level") = 0.95);
@@ -535,15 +550,12 @@ PYBIND11_MODULE(_core, m) {
       "welch_difference",
       [](const std::vector<double>& a, const std::vector<double>& b, double level) {
         const icedem::WelchDifference w = icedem::welch_difference(a, b, level);
-        const auto num = [](double v) {
-          return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
-        };
         py::dict d;
         d["n_a"] = w.n_a;
         d["n_b"] = w.n_b;
-        d["difference"] = num(w.difference);
-        d["half_width"] = num(w.half_width);
-        d["df"] = num(w.df);
+        d["difference"] = number_or_none(w.difference);
+        d["half_width"] = number_or_none(w.half_width);
+        d["df"] = number_or_none(w.df);
         d["level"] = w.level;
         return d;
       },
@@ -604,6 +616,9 @@ PYBIND11_MODULE(_core, m) {
         q.ratio_key = "diameter_ratio";
         q.packing_key = "packing";
         q.fit_key = "fit";
+        q.flexural_key = "flexural_strength";
+        q.dispersion_key = "size_dispersion";
+        q.weibull_key = "weibull_modulus";
         return json_loads(icedem::bond_strength_answer(q).dump());
       },
       py::arg("flexural_strength"), py::arg("diameter_ratio"), py::arg("packing") = "square",

@@ -37,12 +37,17 @@ expect "error: --set ice.lenght=1: key 'ice.lenght': unknown key; did you mean '
 expect "expected KEY=VALUE" check "$scenario" --set ice.length
 # bond strength scatter: the shape parameter's range, and a shape key of another distribution
 weibull=(--set bond.strength_distribution=weibull)
-expect "key 'bond.weibull_modulus': must be positive" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0
+expect "key 'bond.weibull_modulus': 0 is outside \[1, 1000\]" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0
+expect "key 'bond.weibull_modulus': 0.001 is outside \[1, 1000\]" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=0.001
 expect "key 'bond.weibull_modulus': missing required value" check "$scenario" "${weibull[@]}"
 expect "key 'bond.strength_cv': 0.7 is outside \(0, 0.5\]" check "$scenario" --set bond.strength_distribution=normal --set bond.strength_cv=0.7
 expect "key 'bond.strength_cv': applies only to bond.strength_distribution = \"normal\", not \"weibull\"" check "$scenario" "${weibull[@]}" --set bond.weibull_modulus=5 --set bond.strength_cv=0.1
 expect "key 'bond.weibull_modulus': applies only to bond.strength_distribution = \"weibull\", not \"constant\"" check "$scenario" --set bond.weibull_modulus=5
 expect "cannot open the scenario file" check "$work/no-such-file.toml"
+# keys that once passed without a word: a jitter that unbonds a random packing, a scatter that
+# could start the structure beside the sheet
+expect "key 'ice.position_jitter': applies to the lattice packings \(square, hexagonal\)" check "$scenario" --set ice.packing=random --set ice.position_jitter=0.2
+expect "key 'structure.lateral_scatter': 1e\+06 m could move the structure beyond the sheet's half width, 0.2 m" check "$scenario" --set structure.lateral_scatter=1e6
 # `run` validates before it creates anything
 expect "key 'ice.thicknes'" run "$work/typo.toml" --out "$work/never"
 [ ! -e "$work/never" ] || { echo "FAIL: a bad scenario created its output folder"; failures=$((failures + 1)); }
@@ -65,7 +70,7 @@ expect "key 'contact.friction': 9007199254740992 is outside \[0, 10\]" check "$s
 expect "key 'ice.particle_diameter': the sheet would hold about .* particles" check "$scenario" --set ice.length=1e11
 expect "key 'bond.gap_tolerance': .* is outside \[0, 0.016\]" check "$scenario" --set bond.gap_tolerance=10
 expect "key 'ice.density': ice of 1000 kg/m\^3 does not float" check "$scenario" --set ice.density=1000
-expect "option '--duration'" run "$scenario" --out "$work/nan" --duration nan
+expect "^icedem: error: --duration: must be a positive number, not nan" run "$scenario" --out "$work/nan" --duration nan
 expect "key 'run.time_step': 0.002 s exceeds this model's stability limit" check "$scenario" --set run.time_step=2e-3 --set output.force_interval=2e-3
 expect "a key is names joined by dots" check "$scenario" --set ice..length=1
 expect "this scenario has one structure: its keys are structure.KEY" check "$scenario" --set structure.x.y=1
@@ -93,5 +98,8 @@ expect "scenario.resolved.toml: changed since the checkpoint" run --resume --out
 cp -r "$work/previous" "$work/cut"
 head -c 100 "$work/previous/forces.csv" > "$work/cut/forces.csv"
 expect "forces.csv: shorter than the .* bytes it had at the checkpoint" run --resume --out "$work/cut" --duration 0.02
+# and the refused resume changed nothing: the status and the files of the run stand
+cmp -s "$work/cut/summary.json" "$work/previous/summary.json" && [ "$(ls "$work/cut")" = "$(ls "$work/previous")" ] ||
+  { echo "FAIL: a refused resume changed the run's summary or analysis"; failures=$((failures + 1)); }
 [ "$failures" -eq 0 ] && echo PASS
 exit "$failures"

@@ -1,13 +1,13 @@
 #include "icedem/analysis/load_analysis.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,14 +32,32 @@ nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysi
     throw InputError(file, static_cast<int>(e.source().begin.line), "",
                      fmt::format("malformed TOML: {}", e.description()));
   }
+  // every figure is a finite number, of 0 or more (a force, a frequency, an interval)
+  const auto refuse = [&](const toml::node& n, const std::string& key, const std::string& what) {
+    throw InputError(file, static_cast<int>(n.source().begin.line), key, what);
+  };
+  const auto checked = [&](const toml::node& n, const std::string& key) {
+    const std::optional<double> v = n.value<double>();
+    if (!v) refuse(n, key, "expected a number");
+    if (!std::isfinite(*v)) refuse(n, key, "value is not finite");
+    if (*v < 0.0) refuse(n, key, fmt::format("must not be negative, found {}", *v));
+    return *v;
+  };
   const auto figure = [&](const char* section, const char* key) -> std::optional<double> {
-    return t[section][key].value<double>();
+    const toml::node* n = t[section][key].node();
+    if (n == nullptr) return std::nullopt;
+    return checked(*n, fmt::format("{}.{}", section, key));
   };
   const auto measured_max = figure("measured", "max_force_N");
   const auto measured_mean = figure("measured", "mean_peak_force_N");
   if (!measured_max || !measured_mean) {
     throw InputError(file, 0, "measured",
                      "a reference needs [measured] max_force_N and mean_peak_force_N");
+  }
+  for (const auto& [key, v] : {std::pair{"measured.max_force_N", *measured_max},
+                               {"measured.mean_peak_force_N", *measured_mean}}) {
+    if (!(v > 0.0))
+      refuse(*t.at_path(key).node(), key, "must be positive (the ratio divides by it)");
   }
   nlohmann::json j;
   j["file"] = fs::path(file).filename().string();
@@ -50,8 +68,9 @@ nlohmann::json compare_with_reference(const std::string& file, const LoadAnalysi
   if (const auto f = figure("measured", "psd_peak_frequency_Hz")) j["psd_peak_frequency_Hz"] = *f;
   for (const char* range : {"peak_force_range_N", "peak_interval_range_s"}) {
     if (const toml::array* r = t["measured"][range].as_array(); r != nullptr && r->size() == 2) {
-      const double lo = r->get(0)->value<double>().value_or(NAN);
-      const double hi = r->get(1)->value<double>().value_or(NAN);
+      const std::string key = fmt::format("measured.{}", range);
+      const double lo = checked(*r->get(0), key), hi = checked(*r->get(1), key);
+      if (lo > hi) refuse(*r, key, fmt::format("[{}, {}] is not a range (low, high)", lo, hi));
       j[range] = {lo, hi};
       const bool forces = std::string_view(range) == "peak_force_range_N";
       std::size_t inside = 0, total = 0;
@@ -106,9 +125,54 @@ FailureSummary summarize_failure(const std::string& breaks_csv, const Scenario& 
   return out;
 }
 
+namespace {
+
+// The record against the run that wrote it (its summary.json, where there is one): its rows at
+// the run's output interval (output.force_interval in whole steps of its time step), none missing,
+// and, for a run that completed, up to the run's end (not cut at a line end).
+void check_record_against_run(const LoadRecord& r, const fs::path& dir, const Scenario& s) {
+  nlohmann::json summary;
+  try {
+    std::ifstream in(dir / "summary.json");
+    if (!in) return;
+    summary = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return;  // a summary being written; the record's own checks stand
+  }
+  if (!summary.is_object()) return;
+  const auto number = [&](const char* key) {
+    return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>() : NAN;
+  };
+  const double dt = number("time_step_s");
+  if (dt > 0.0 && std::isfinite(dt)) {
+    const double every = dt * static_cast<double>(std::max<long long>(
+                                  1, std::llround(s.output.force_interval / dt)));
+    for (std::size_t k = 1; k < r.time.size(); ++k) {
+      if (r.time[k] - r.time[k - 1] > 1.25 * every) {
+        throw InputError(r.file, static_cast<int>(k) + 2, "",
+                         fmt::format("time {:.9g} s is {:.6g} s after the row before, where the "
+                                     "run wrote a row every {:.6g} s: rows are missing",
+                                     r.time[k], r.time[k] - r.time[k - 1], every));
+      }
+    }
+  }
+  const double end = number("simulated_time_s");
+  const bool completed = summary.contains("status") && summary["status"] == "completed";
+  if (completed && std::isfinite(end) && !r.time.empty() && r.time.back() < end - 1e-6) {
+    throw InputError(r.file, static_cast<int>(r.time.size()) + 1, "",
+                     fmt::format("the record ends at t = {:.9g} s, but the run completed at "
+                                 "{:.9g} s (summary.json): it was cut",
+                                 r.time.back(), end));
+  }
+}
+
+}  // namespace
+
 LoadAnalysis analyze_folder_record(const std::string& dir, const Scenario& s) {
-  return analyze_load(
-      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure), s);
+  const LoadRecord r =
+      read_load_record((fs::path(dir) / "forces.csv").string(), s.analysis.structure);
+  check_record_against_run(r, dir, s);
+  return analyze_load(r, s);
 }
 
 LoadAnalysis analyze_run_folder(const std::string& dir, const Scenario& s) {
@@ -193,9 +257,16 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
   a.sample_rate = static_cast<double>(t.size() - 1) / a.record_duration;
   a.max_force = *std::max_element(f.begin(), f.end());
   if (!step_max.empty()) a.max_step_force = *std::max_element(step_max.begin(), step_max.end());
+  if (o.lowpass_frequency > 0.0 && !(o.lowpass_frequency < 0.5 * a.sample_rate)) {
+    throw s.error("analysis.lowpass_frequency",
+                  fmt::format("{:g} Hz is not below the record's Nyquist frequency, {:g} Hz (half "
+                              "its {:g} samples per second): give a lower one, or 0 for no "
+                              "low-pass",
+                              o.lowpass_frequency, 0.5 * a.sample_rate, a.sample_rate));
+  }
   std::vector<double> filtered = f;
   std::size_t head = 0, tail = 0;  // samples at the window's ends left out of the peaks
-  if (o.lowpass_frequency > 0.0 && o.lowpass_frequency < 0.5 * a.sample_rate) {
+  if (o.lowpass_frequency > 0.0) {
     // The low-pass runs over the whole record, so that the window's start has the samples
     // before analysis.start_time as its lead-in. Where the filter has no samples on one side
     // (the record's end; its start, when the window starts there), the zero-phase filter's
@@ -237,6 +308,17 @@ LoadAnalysis analyze_load(const LoadRecord& record, const Scenario& s) {
     throw s.error("analysis.psd_segment", e.what());
   }
   a.dominant_frequency = a.spectrum.dominant_frequency();
+  // finite loads whose squares overflow (1e308 N) give an infinite or NaN spectrum
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (!finite(a.spectrum.density) || !finite(a.filtered) || !std::isfinite(a.dominant_frequency)) {
+    const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+    throw InputError(record.file, 0, "",
+                     fmt::format("loads from {:.6g} N to {:.6g} N are too large to analyse (their "
+                                 "spectrum overflows)",
+                                 *lo, *hi));
+  }
 
   // the ISO 19906 anchors for the first cone (or the analysed structure, when it is a cone)
   const StructureScenario* cone = nullptr;
@@ -388,39 +470,43 @@ nlohmann::json load_analysis_json(const LoadAnalysis& a, const Scenario& s) {
 
 void write_load_analysis(const std::string& dir, const LoadAnalysis& a, const Scenario& s) {
   const fs::path out = dir;
-  {
-    auto p = fmt::output_file((out / "peaks.csv").string());
-    p.print("time_s,force_N,interval_s\n");
-    for (std::size_t k = 0; k < a.peaks.size(); ++k) {
-      if (k == 0) {
-        p.print("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
-      } else {
-        p.print("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
-                a.peaks[k].time - a.peaks[k - 1].time);
-      }
+  // every file through the atomic writer: a run stopped while they are written leaves the
+  // previous complete file or none, never a part of one
+  fmt::memory_buffer b;
+  const auto write = [&](const char* name) {
+    write_file_atomic(out / name, std::string_view(b.data(), b.size()));
+    b.clear();
+  };
+  const auto add = [&b]<class... T>(fmt::format_string<T...> f, T&&... args) {
+    fmt::format_to(std::back_inserter(b), f, std::forward<T>(args)...);
+  };
+  add("time_s,force_N,interval_s\n");
+  for (std::size_t k = 0; k < a.peaks.size(); ++k) {
+    if (k == 0) {
+      add("{:.6f},{:.7g},\n", a.peaks[k].time, a.peaks[k].force);
+    } else {
+      add("{:.6f},{:.7g},{:.6f}\n", a.peaks[k].time, a.peaks[k].force,
+          a.peaks[k].time - a.peaks[k - 1].time);
     }
   }
-  {
-    auto p = fmt::output_file((out / "load.csv").string());
-    p.print("time_s,ice_load_N,filtered_N\n");
-    for (std::size_t k = 0; k < a.time.size(); ++k) {
-      p.print("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
-    }
+  write("peaks.csv");
+  add("time_s,ice_load_N,filtered_N\n");
+  for (std::size_t k = 0; k < a.time.size(); ++k) {
+    add("{:.6f},{:.7g},{:.7g}\n", a.time[k], a.load[k], a.filtered[k]);
   }
-  {
-    auto p = fmt::output_file((out / "psd.csv").string());
-    p.print("frequency_Hz,psd_N2_per_Hz\n");
-    for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
-      p.print("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
-    }
+  write("load.csv");
+  add("frequency_Hz,psd_N2_per_Hz\n");
+  for (std::size_t k = 0; k < a.spectrum.frequency.size(); ++k) {
+    add("{:.6g},{:.7g}\n", a.spectrum.frequency[k], a.spectrum.density[k]);
   }
+  write("psd.csv");
   if (a.breaking) {
-    auto p = fmt::output_file((out / "breaking.csv").string());
-    p.print("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
+    add("time_s,piece_particles,crack_bonds,crack_bonds_in_front,breaking_length_m\n");
     for (const BreakingEvent& e : a.breaking->events) {
-      p.print("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
-              std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
+      add("{:.6f},{},{},{},{}\n", e.time, e.piece, e.crack, e.in_front,
+          std::isfinite(e.length) ? fmt::format("{:.6g}", e.length) : std::string());
     }
+    write("breaking.csv");
   }
   const nlohmann::json j = load_analysis_json(a, s);
   write_text_atomic(out / "analysis.json", j.dump(2) + "\n");
