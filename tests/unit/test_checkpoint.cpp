@@ -16,6 +16,7 @@
 #include "icedem/core/parallel.hpp"
 #include "icedem/generate/bonding.hpp"
 #include "icedem/generate/sheet.hpp"
+#include "icedem/io/atomic_file.hpp"
 #include "icedem/models/damping.hpp"
 #include "support.hpp"
 
@@ -381,12 +382,13 @@ TEST_F(Checkpoint, SavingIsAtomicAndReplacesAnEarlierCheckpoint) {
   EXPECT_EQ(b->step_count(), 30u);
   EXPECT_EQ(b->state_hash(), a->state_hash());
 
-  // an unwritable destination is reported as a CheckpointError naming the file
+  // an unwritable destination is reported as a FileWriteError naming the file (an error of the
+  // machine, not a damaged checkpoint)
   const fs::path nowhere = file("no-such-folder") / "x.ckpt";
   try {
     save_checkpoint(nowhere, *a, "");
-    ADD_FAILURE() << "no CheckpointError";
-  } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("no-such-folder"), std::string::npos) << e.what();
+    ADD_FAILURE() << "no FileWriteError";
+  } catch (const FileWriteError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-folder/x.ckpt"), std::string::npos) << e.what();
   }
 }

@@ -32,8 +32,9 @@ inline constexpr std::uint32_t checkpoint_format_version = 5;
 
 // Writes the complete dynamic state of `sim` and `user` (opaque bytes) to `path`: written to
 // path + ".tmp", flushed and fsync'ed, then renamed onto path (so a crash never leaves a half
-// file). `sim` must be prepared (std::logic_error otherwise); throws CheckpointError when the file
-// cannot be written.
+// file). `sim` must be prepared (std::logic_error otherwise); throws FileWriteError naming the
+// file when it cannot be written (an error of the machine, such as a full disk, not a damaged
+// checkpoint: the command line exits with 1).
 void save_checkpoint(const std::filesystem::path& path, const Simulation& sim,
                      std::string_view user);
 
