@@ -172,7 +172,7 @@ add_output_test(cli.resume_identity_spring_mount "PASS$" bash
          ${CMAKE_CURRENT_BINARY_DIR}/cli-resume-spring-mount --set structure.mount_mass=20
          --set structure.mount_frequency=[8,0,0] --set structure.mount_damping=[0.05,0,0])
 add_output_test(cli.spring_mount "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/spring_mount.sh
-         $<TARGET_FILE:icedem> ${ICEDEM_TOML_PYTHON} ${tiny_cone}
+         $<TARGET_FILE:icedem> ${Python3_EXECUTABLE} ${tiny_cone}
          ${CMAKE_CURRENT_BINARY_DIR}/cli-spring-mount)
 add_output_test(cli.write_failure "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_failure.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-write-failure)
