@@ -163,7 +163,7 @@ target_compile_options(icedem_core PRIVATE -fno-math-errno)
 # GCC 12 takes the "undefined" source vector of its AVX-512 intrinsics for an uninitialised one
 set_source_files_properties(src/icedem/engine/simulation.cpp src/icedem/engine/water_loads.cpp
                             PROPERTIES COMPILE_OPTIONS
-                            $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+                            "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
 target_link_libraries(icedem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus PkgConfig::FFTW3
                       PRIVATE icedem_warnings ${ICEDEM_MPFR} ${ICEDEM_GMP})
