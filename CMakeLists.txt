@@ -104,6 +104,8 @@ add_library(icedem_core STATIC
   src/icedem/engine/simulation.cpp
   src/icedem/engine/water_loads.cpp
   src/icedem/engine/timestep.cpp
+  src/icedem/engine/communicator.cpp
+  src/icedem/engine/decomposition.cpp
   src/icedem/models/damping.cpp
   src/icedem/models/strength_scatter.cpp
   src/icedem/models/spring_mount.cpp

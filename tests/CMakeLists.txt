@@ -27,6 +27,7 @@ add_executable(icedem_tests
   unit/test_statistics.cpp
   unit/test_breaking.cpp
   unit/test_ensemble.cpp
+  unit/test_decomposition.cpp
   physics/test_contact.cpp
   physics/test_bond.cpp
   physics/test_conservation.cpp

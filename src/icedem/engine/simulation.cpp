@@ -110,6 +110,21 @@ void Simulation::step() {
   StageClock clock(profile ? &stage_times : nullptr);
   // v(t + dt/2) = v + a dt/2; x(t + dt) = x + v(t + dt/2) dt
   moved2_ = kick_drift();
+  move_structures();
+  clock.lap(StageTimes::integration);
+  time_ += dt_;
+  ++step_;
+  if (neighbors.needs_rebuild(moved2_)) rebuild_neighbors();
+  clock.lap(StageTimes::neighbors);
+  // bonds first: a bond broken now is already a plain contact in this step
+  compute_loads(dt_, &clock);
+  kick();  // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
+  kick_mounts();
+  clock.lap(StageTimes::integration);
+  if (profile) ++stage_times.steps;
+}
+
+void Simulation::move_structures() {
   for (auto& s : structures) {
     if (s.mount.active()) {  // the mount moves as prescribed, the structure on its springs
       s.mount.kick_drift(dt_);
@@ -119,19 +134,12 @@ void Simulation::step() {
       s.position += s.velocity * dt_;
     }
   }
-  clock.lap(StageTimes::integration);
-  time_ += dt_;
-  ++step_;
-  if (neighbors.needs_rebuild(moved2_)) rebuild_neighbors();
-  clock.lap(StageTimes::neighbors);
-  // bonds first: a bond broken now is already a plain contact in this step
-  compute_loads(dt_, &clock);
-  kick();  // v(t + dt) = v(t + dt/2) + a(t + dt) dt/2; stops on a non-finite state
+}
+
+void Simulation::kick_mounts() {
   for (auto& s : structures) {
     if (s.mount.active()) s.mount.kick(s.force, dt_);  // the ice's load drives its springs
   }
-  clock.lap(StageTimes::integration);
-  if (profile) ++stage_times.steps;
 }
 
 void Simulation::rebuild_neighbors() {
@@ -471,7 +479,7 @@ void Simulation::compute_bond_loads(double dt) {
     }
     std::sort(breaks.begin() + static_cast<std::ptrdiff_t>(first), breaks.end(),
               [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
-    update_plate_shares();  // before this step's water loads
+    if (!shares_from_outside_) update_plate_shares();  // before this step's water loads
   }
 }
 
@@ -564,7 +572,9 @@ void Simulation::compute_structure_loads(double dt) {
   ParticleStore& ps = particles;
   const std::size_t n = ps.size();
   const std::size_t nblocks = (n + reduction_block - 1) / reduction_block;
-  for (auto& s : structures) {
+  for (std::size_t si = 0; si < structures.size(); ++si) {
+    Structure& s = structures[si];
+    HitLog* const log = log_hits_ ? &hit_logs_[si] : nullptr;
     std::visit(
         [&](const auto& shape) {
           constexpr int K = std::decay_t<decltype(shape)>::max_hits;
@@ -602,9 +612,15 @@ void Simulation::compute_structure_loads(double dt) {
                                           std::sqrt(ps.m[p]), dt, next[h].xi);
                 ps.f[p] += fp;
                 ps.torque[p] += cross(arm, fp);
+                const Vec3 mp = cross(hits[h].point, fp);
                 bf -= fp;
-                bm -= cross(hits[h].point, fp);
+                bm -= mp;
+                if (log != nullptr) {
+                  log->force[p * K + static_cast<std::size_t>(h)] = fp;
+                  log->moment[p * K + static_cast<std::size_t>(h)] = mp;
+                }
               }
+              if (log != nullptr) log->count[p] = static_cast<std::uint8_t>(nh);
               for (int h = 0; h < K; ++h) mine[h] = h < nh ? next[h] : WallSlot{};
               touching += static_cast<std::uint64_t>(nh);
             }
@@ -721,17 +737,9 @@ Vec3 Simulation::angular_momentum() const {
 std::uint64_t Simulation::state_hash() const {
   // bytes of each double in little-endian order, whatever the host
   Fnv1a h;
-  auto mix = [&h](double d) {
-    std::uint64_t bits;
-    static_assert(sizeof bits == sizeof d);
-    std::memcpy(&bits, &d, sizeof bits);
-    unsigned char le[8];
-    for (int k = 0; k < 8; ++k) le[k] = static_cast<unsigned char>(bits >> (8 * k));
-    h.bytes(le, sizeof le);
-  };
   for (std::size_t p = 0; p < particles.size(); ++p) {
-    for (int k = 0; k < 3; ++k) mix(particles.x[p][k]);
-    for (int k = 0; k < 3; ++k) mix(particles.v[p][k]);
+    for (int k = 0; k < 3; ++k) hash_double_le(h, particles.x[p][k]);
+    for (int k = 0; k < 3; ++k) hash_double_le(h, particles.v[p][k]);
   }
   return h.h;
 }

@@ -136,8 +136,13 @@ class Simulation {
   [[nodiscard]] const std::vector<double>& plate_shares() const { return plate_share_; }
 
  private:
-  friend struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state
+  friend struct CheckpointAccess;      // io/checkpoint.cpp: saves and restores the private state
+  friend class DistributedSimulation;  // engine/decomposition.cpp: steps a rank's part by stage
   void use_threads();
+  // Moves each structure by a step: as prescribed, or on its springs from the mount's motion.
+  void move_structures();
+  // Each mounted structure's springs take the ice's load of the step.
+  void kick_mounts();
   // Returns the largest squared displacement of a particle since the last neighbour build
   // (+inf when the list holds no positions for these particles: it must be rebuilt).
   [[nodiscard]] double kick_drift();
@@ -178,7 +183,21 @@ class Simulation {
   bool contact_offsets_ = false;
   std::vector<double> pair_offset_;
   std::vector<double> plate_share_;  // plate_shares()
-  UnionFind pieces_{0};              // update_plate_shares' scratch
+  // a rank's part of a decomposed run: the plate shares are set from the whole sheet's pieces
+  // by its driver, not recounted here from the part's bonds
+  bool shares_from_outside_ = false;
+  // Each particle's contacts with a structure in the last step, one log per structure, kept
+  // (log_hits_) for a decomposed run's driver, which sums every rank's hits in the order one
+  // process sums them. count[p]: the particle's hits (the driver zeroes it before the step's
+  // structure loads); force and moment [p * max_hits + h]: the hit's terms of the structure's
+  // force and moment, as the structure's sums take them.
+  struct HitLog {
+    std::vector<std::uint8_t> count;
+    std::vector<Vec3> force, moment;
+  };
+  bool log_hits_ = false;
+  std::vector<HitLog> hit_logs_;
+  UnionFind pieces_{0};  // update_plate_shares' scratch
   std::vector<double> piece_cells_;
 };
 

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 
 namespace icedem {
@@ -18,5 +19,15 @@ struct Fnv1a {
   }
   void text(std::string_view s) { bytes(s.data(), s.size()); }
 };
+
+// Mixes the bytes of a double in little-endian order, whatever the host (state hashes).
+inline void hash_double_le(Fnv1a& h, double d) {
+  std::uint64_t bits;
+  static_assert(sizeof bits == sizeof d);
+  std::memcpy(&bits, &d, sizeof bits);
+  unsigned char le[8];
+  for (int k = 0; k < 8; ++k) le[k] = static_cast<unsigned char>(bits >> (8 * k));
+  h.bytes(le, sizeof le);
+}
 
 }  // namespace icedem
