@@ -252,13 +252,22 @@ add_output_test(cli.ensemble_help "--resume" icedem ensemble --help)
 # `icedem ensemble`: runs, statistics, thread-count independence, resume, bad input
 add_output_test(cli.ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${CMAKE_CURRENT_BINARY_DIR}/cli-ensemble)
-# `mpirun -np N icedem ensemble`: the runs over the ranks give one process's files; every other
-# command refuses several ranks (only where icedem is linked with MPI and mpiexec is found)
+# `mpirun -np N icedem ensemble`: the runs over the ranks give one process's files; the commands
+# but run and bench refuse several ranks (only where icedem is linked with MPI and mpiexec is found)
 if(ICEDEM_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_output_test(cli.mpi_ensemble "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_ensemble.sh
            $<TARGET_FILE:icedem> ${MPIEXEC_EXECUTABLE} ${tiny_cone}
            ${CMAKE_CURRENT_BINARY_DIR}/cli-mpi-ensemble)
   set_tests_properties(cli.mpi_ensemble PROPERTIES LABELS mpi)
+  # `mpirun -np N icedem bench`: one simulation over the ranks, one process's bits
+  add_output_test(cli.mpi_bench "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_bench.sh
+           $<TARGET_FILE:icedem> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.mpi_bench PROPERTIES LABELS mpi)
+  # `mpirun -np N icedem run`: one process's files, resumes across rank counts, SIGINT, bad input
+  add_output_test(cli.mpi_run "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_run.sh
+           $<TARGET_FILE:icedem> ${MPIEXEC_EXECUTABLE} ${tiny_cone}
+           ${CMAKE_CURRENT_BINARY_DIR}/cli-mpi-run)
+  set_tests_properties(cli.mpi_run PROPERTIES LABELS mpi)
 endif()
 add_output_test(cli.ensemble_report "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble_report.sh
          $<TARGET_FILE:icedem> ${tiny_cone} ${PROJECT_SOURCE_DIR}/scenarios/reference/hsva-1010.toml

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "icedem/core/parallel.hpp"
+#include "icedem/engine/decomposition.hpp"
 #include "icedem/generate/bench_sheet.hpp"
 #include "icedem/io/checkpoint.hpp"
 #include "icedem/io/input_error.hpp"
@@ -19,6 +20,7 @@
 #include "icedem/run/ice_run.hpp"
 #include "icedem/scenario/model.hpp"
 #include "icedem/version.hpp"
+#include "mpi_world.hpp"
 
 namespace icedem::cli {
 namespace {
@@ -68,9 +70,66 @@ std::pair<double, std::uint64_t> time_steps(Simulation& sim, const BenchOpts& o)
   return {sec, sim.neighbors.builds() - builds0};
 }
 
+// Over several MPI ranks (mpirun -np N icedem bench ...): the same workload cut into slabs along
+// x (engine/decomposition.hpp), o.warmup and o.steps steps of it; rank 0 prints the figures of
+// timing_json that apply, with each rank's share and traffic. `extra` adds the workload's own.
+int bench_decomposed(const Simulation& whole, const BenchOpts& o, nlohmann::ordered_json extra) {
+  const auto comm = mpi_communicator();
+  DistributedSimulation d(whole, *comm);
+  for (int s = 0; s < o.warmup; ++s) d.step();
+  const Traffic before = d.traffic();
+  const auto moves0 = d.redistributions();
+  const std::size_t broken0 = d.breaks().size();
+  mpi_barrier();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < o.steps; ++s) d.step();
+  mpi_barrier();
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Traffic& after = d.traffic();
+  const double steps = o.steps;
+  nlohmann::ordered_json mine;
+  mine["rank"] = mpi_world().rank;
+  mine["owned_particles"] = d.owned_count();
+  mine["ghost_particles"] = d.local().particles.size() - d.owned_count();
+  mine["bytes_sent_per_step"] = static_cast<double>(after.bytes - before.bytes) / steps;
+  mine["messages_sent_per_step"] = static_cast<double>(after.messages - before.messages) / steps;
+  mine["collectives_per_step"] =
+      static_cast<double>(after.collectives - before.collectives) / steps;
+  const std::uint64_t hash = d.state_hash();
+  const std::size_t intact = d.intact_bonds(), pairs = d.contact_pairs();
+  const std::vector<std::string> ranks = mpi_gather(mine.dump());
+  if (mpi_world().rank != 0) return 0;
+  const double n = static_cast<double>(d.global_particles());
+  nlohmann::ordered_json j;
+  j["version"] = icedem::version;
+  j["workload"] = o.workload;
+  j["particles"] = d.global_particles();
+  j["bonds"] = d.global_bonds();
+  j["intact_bonds"] = intact;
+  j["contact_pairs"] = pairs;
+  j["steps"] = o.steps;
+  j["warmup_steps"] = o.warmup;
+  j["mpi_ranks"] = mpi_world().size;
+  j["threads"] = team_size(o.threads);
+  j["cores"] = std::thread::hardware_concurrency();
+  j["simd_lanes"] = Simulation::simd_lanes();
+  j["time_step_s"] = d.dt();
+  j["neighbor_rebuilds"] = d.redistributions() - moves0;
+  j["seconds"] = sec;
+  j["particle_steps_per_s"] = n * o.steps / sec;
+  j["state_hash"] = fmt::format("{:016x}", hash);
+  j["bonds_broken_while_timed"] = d.breaks().size() - broken0;
+  for (auto& [key, value] : extra.items()) j[key] = value;
+  j["ranks"] = nlohmann::ordered_json::array();
+  for (const std::string& r : ranks) j["ranks"].push_back(nlohmann::ordered_json::parse(r));
+  std::cout << j.dump() << "\n";
+  return 0;
+}
+
 int bench_sheet(const BenchOpts& o) {
   BenchSheetSpec spec{o.nx, o.ny, o.seed, o.threads};
   auto sim = make_bench_sheet(spec);
+  if (mpi_world().size > 1) return bench_decomposed(*sim, o, {});
   const auto [sec, rebuilds] = time_steps(*sim, o);
   std::cout << timing_json(*sim, o, sec, rebuilds).dump() << "\n";
   return 0;
@@ -99,6 +158,15 @@ int bench_cone(const BenchOpts& o) {
                      fmt::format("'{}' is a folder: give the name of a checkpoint file (made "
                                  "there if it does not exist)",
                                  o.state));
+  }
+  // over several ranks rank 0 makes a missing state and writes it; the others then read it
+  const bool ranks = mpi_world().size > 1;
+  if (ranks && !o.state.empty()) {
+    int made_here = 0;
+    if (mpi_world().rank == 0 && !std::filesystem::exists(state)) made_here = 1;
+    if (mpi_broadcast(made_here) == 1 && mpi_world().rank != 0) {
+      mpi_barrier();  // until rank 0 has written it
+    }
   }
   if (!o.state.empty() && std::filesystem::exists(state)) {
     try {
@@ -137,9 +205,17 @@ int bench_cone(const BenchOpts& o) {
     making_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     made = true;
     if (!o.state.empty()) save_checkpoint(state, sim, "");
+    if (ranks && !o.state.empty()) mpi_barrier();  // the others wait for it
   }
   const auto broken = [&sim] { return sim.bonds.size() - sim.bonds.intact_count(); };
   const std::size_t broken0 = broken();
+  if (ranks) {
+    nlohmann::ordered_json extra;
+    extra["scenario"] = "scenarios/hsva-1010.toml (built in), 3 m x 2.5 m (the shortened case)";
+    extra["start_time_s"] = o.start_time;
+    extra["broken_bonds_at_start"] = broken0;
+    return bench_decomposed(sim, o, extra);
+  }
   const auto [sec, rebuilds] = time_steps(sim, o);
   nlohmann::ordered_json j = timing_json(sim, o, sec, rebuilds);
   j["scenario"] = "scenarios/hsva-1010.toml (built in), 3 m x 2.5 m (the shortened case)";

@@ -6,8 +6,10 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "icedem/analysis/load_analysis.hpp"
@@ -17,6 +19,7 @@
 #include "icedem/scenario/model.hpp"
 #include "icedem/scenario/scenario.hpp"
 #include "icedem/version.hpp"
+#include "mpi_world.hpp"
 
 namespace icedem::cli {
 
@@ -53,8 +56,15 @@ void run_analysis(const std::string& dir, const Scenario& s, bool quiet) {
   }
 }
 
-// Steps the run with a progress line on stderr, then prints and analyses its results.
+// Steps the run with a progress line on stderr, then prints and analyses its results (over
+// several ranks, the ranks but 0 print nothing and leave the analysis to it).
 int execute(IceRun& run, bool quiet, bool profile) {
+  if (mpi_world().rank != 0) {
+    const StopOnSignals signals;
+    const RunOutcome outcome = run.run({}, [] { return StopOnSignals::signal(); });
+    if (outcome.status == RunStatus::interrupted) return 128 + outcome.signal;
+    return outcome.status == RunStatus::completed ? 0 : exit_failed;
+  }
   if (profile) run.enable_profile();
   const Scenario& s = run.scenario();
   const Simulation& sim = run.sim();
@@ -123,7 +133,44 @@ int run_bending(const Scenario& s, const fs::path& out, bool quiet) {
   return 0;
 }
 
+// Over several MPI ranks: rank 0 starts or resumes the run as one process would (its checks,
+// its folder); when it could, the others follow it (the same model, nothing written), and the
+// simulation is cut over them all. Bad input stops every rank with rank 0's message.
+int run_over_ranks(const RunOpts& o, Scenario s, const fs::path& out) {
+  std::optional<IceRun> run;
+  int failed = 0;
+  std::exception_ptr error;
+  if (mpi_world().rank == 0) {
+    try {
+      run.emplace(o.resume ? IceRun::resume(std::move(s), out, o.duration > 0.0)
+                           : IceRun::start(std::move(s), out, o.force));
+    } catch (...) {
+      error = std::current_exception();
+      failed = 1;
+    }
+  }
+  if (mpi_max(failed) != 0) {
+    if (error) std::rethrow_exception(error);
+    throw OtherRankFailed{};
+  }
+  try {
+    if (mpi_world().rank != 0) {
+      // rank 0's resume may have written the new duration into the resolved scenario
+      Scenario f = o.resume ? IceRun::resumed_scenario(out, overrides_of(o)) : std::move(s);
+      run.emplace(IceRun::follow(std::move(f), out, o.resume));
+    }
+    const auto comm = mpi_communicator();
+    run->decompose(*comm);
+    return execute(*run, o.quiet, o.profile);
+  } catch (const std::exception& e) {
+    // the other ranks would wait for this one in their next message: stop them all
+    std::cerr << fmt::format("icedem: error: {} (MPI rank {})\n", e.what(), mpi_world().rank);
+    mpi_abort(exit_failed);
+  }
+}
+
 int run_scenario(const RunOpts& o) {
+  const bool ranks = mpi_world().size > 1;
   if (o.resume) {
     if (o.out.empty()) throw InputError("", 0, "--resume", "needs --out DIR, the run to continue");
     if (!o.sets.empty()) {
@@ -135,6 +182,7 @@ int run_scenario(const RunOpts& o) {
       std::cerr << fmt::format("icedem: note: resuming from {}; {} is not read again\n",
                                (fs::path(o.out) / "scenario.resolved.toml").string(), o.scenario);
     }
+    if (ranks) return run_over_ranks(o, std::move(s), o.out);
     IceRun run = IceRun::resume(std::move(s), o.out, o.duration > 0.0);
     return execute(run, o.quiet, o.profile);
   }
@@ -143,10 +191,16 @@ int run_scenario(const RunOpts& o) {
   const fs::path out =
       o.out.empty() ? fs::path(fs::path(o.scenario).stem().string() + "-out") : fs::path(o.out);
   if (s.kind == ScenarioKind::three_point_bending) {
+    if (ranks) {
+      throw InputError(o.scenario, 0, "kind",
+                       "a three-point bending test runs in one process: start it without "
+                       "mpirun (its OpenMP threads use the machine's cores)");
+    }
     (void)make_bending_test(s);  // before touching the folder: bad geometry changes nothing
     prepare_run_folder(out, o.force, s);
     return run_bending(s, out, o.quiet);
   }
+  if (ranks) return run_over_ranks(o, std::move(s), out);
   IceRun run = IceRun::start(std::move(s), out, o.force);
   return execute(run, o.quiet, o.profile);
 }

@@ -56,13 +56,13 @@ int main(int argc, char** argv) {
   }
   const icedem::cli::MpiWorld& world = icedem::cli::mpi_world();
   const std::string command = app.get_subcommands().front()->get_name();
-  if (world.size > 1 && command != "ensemble") {
-    print_error(fmt::format("icedem {} was started as {} MPI ranks: one simulation over several "
-                            "ranks (domain decomposition) is not built yet, and every rank "
-                            "would write the same files. Run it as one process (its OpenMP "
-                            "threads use the machine's cores), or spread the runs of an "
-                            "ensemble over the ranks: mpirun -np N icedem ensemble SCENARIO "
-                            "--runs R (docs/mpi.md)",
+  const bool decomposed = command == "run" || command == "bench";
+  if (world.size > 1 && command != "ensemble" && !decomposed) {
+    print_error(fmt::format("icedem {} was started as {} MPI ranks: only `icedem run` and "
+                            "`icedem bench` run one simulation over several ranks, `icedem "
+                            "ensemble` its runs, and every rank would write the same files. Run "
+                            "it as one process (its OpenMP threads use the machine's cores) "
+                            "(docs/mpi.md)",
                             command, world.size)
                     .c_str());
     return icedem::cli::exit_bad_input;

@@ -66,6 +66,13 @@ MpiSession::~MpiSession() {
 
 const MpiWorld& mpi_world() { return world; }
 
+void mpi_abort(int code) {
+#ifdef ICEDEM_HAVE_MPI
+  if (world.active) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
 void mpi_barrier() {
 #ifdef ICEDEM_HAVE_MPI
   if (world.active) MPI_Barrier(MPI_COMM_WORLD);
@@ -114,6 +121,77 @@ std::vector<std::string> mpi_gather(const std::string& text) {
   }
 #endif
   return {text};
+}
+
+#ifdef ICEDEM_HAVE_MPI
+namespace {
+class MpiCommunicator final : public Communicator {
+ public:
+  [[nodiscard]] int rank() const override { return world.rank; }
+  [[nodiscard]] int size() const override { return world.size; }
+
+  std::vector<Bytes> exchange(const std::vector<Bytes>& to) override {
+    const auto n = static_cast<std::size_t>(world.size);
+    if (to.size() != n) throw std::invalid_argument("exchange: one message per rank");
+    std::vector<int> send_counts(n), send_at(n), recv_counts(n), recv_at(n);
+    Bytes send;
+    for (std::size_t r = 0; r < n; ++r) {
+      send_counts[r] = static_cast<int>(to[r].size());
+      send_at[r] = static_cast<int>(send.size());
+      send.insert(send.end(), to[r].begin(), to[r].end());
+    }
+    MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    int total = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+      recv_at[r] = total;
+      total += recv_counts[r];
+    }
+    Bytes recv(static_cast<std::size_t>(total));
+    MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_BYTE, recv.data(),
+                  recv_counts.data(), recv_at.data(), MPI_BYTE, MPI_COMM_WORLD);
+    return split(recv, recv_counts, recv_at);
+  }
+
+  std::vector<Bytes> all_gather(const Bytes& mine) override {
+    const auto n = static_cast<std::size_t>(world.size);
+    int count = static_cast<int>(mine.size());
+    std::vector<int> counts(n), at(n);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    int total = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+      at[r] = total;
+      total += counts[r];
+    }
+    Bytes all(static_cast<std::size_t>(total));
+    MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE,
+                   MPI_COMM_WORLD);
+    return split(all, counts, at);
+  }
+
+  double max(double value) override {
+    double out = value;
+    MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return out;
+  }
+
+ private:
+  static std::vector<Bytes> split(const Bytes& all, const std::vector<int>& counts,
+                                  const std::vector<int>& at) {
+    std::vector<Bytes> out(counts.size());
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      out[r].assign(all.begin() + at[r], all.begin() + at[r] + counts[r]);
+    }
+    return out;
+  }
+};
+}  // namespace
+#endif
+
+std::unique_ptr<Communicator> mpi_communicator() {
+#ifdef ICEDEM_HAVE_MPI
+  if (world.active && world.size > 1) return std::make_unique<MpiCommunicator>();
+#endif
+  return nullptr;
 }
 
 }  // namespace icedem::cli

@@ -6,8 +6,11 @@
 // same files). The library knows nothing of MPI: the commands hand it their rank.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "icedem/engine/communicator.hpp"
 
 namespace icedem::cli {
 
@@ -34,6 +37,9 @@ struct OtherRankFailed {};
 
 // The world of this process (one rank unless an MpiSession started MPI).
 const MpiWorld& mpi_world();
+// Stops every rank at once with exit code `code` (an error on one rank of a simulation over
+// ranks, where the others would wait for it forever).
+[[noreturn]] void mpi_abort(int code);
 // Waits for every rank.
 void mpi_barrier();
 // The largest of every rank's value, on every rank.
@@ -42,6 +48,9 @@ int mpi_max(int value);
 int mpi_broadcast(int value);
 // Every rank's text, on rank 0 in rank order (elsewhere empty).
 std::vector<std::string> mpi_gather(const std::string& text);
+// The world's ranks as the library's Communicator (one simulation over the ranks,
+// engine/decomposition.hpp); null in a world of one process.
+std::unique_ptr<Communicator> mpi_communicator();
 // The number of ranks a launcher asked for, from its environment (1 without one): what a build
 // without MPI compares with.
 int launcher_ranks();

@@ -2,7 +2,8 @@
 # `mpirun -np N icedem ensemble`: the runs spread over the ranks (run k on rank k mod N) give the
 # same files as one process, for 2 and 3 ranks (oversubscribed); a rank count above the runs
 # leaves ranks idle; a folder that rank 0 refuses stops every rank with its message and exit 2;
-# every other command refuses several ranks (one simulation over ranks is not built yet).
+# the commands but run and bench (one simulation over ranks: cli/mpi_run.sh, cli/mpi_bench.sh)
+# refuse several ranks.
 # usage: mpi_ensemble.sh ICEDEM MPIEXEC SCENARIO WORKDIR
 set -u
 icedem=$1 mpiexec=$2 scenario=$3 work=$4
@@ -53,13 +54,13 @@ rc=$?
 [ "$(printf '%s\n' "$out" | grep -c 'icedem: error:')" -eq 1 ] || fail "not one message: $out"
 printf '%s' "$out" | grep -q -- "--out\|--force" || fail "the message does not name --out/--force: $out"
 echo "ok: $out"
-# every other command refuses several ranks
-out=$("${mpirun[@]}" -np 2 "$icedem" run "$scenario" --out "$work/run" --duration 0.01 2>&1)
+# the commands that run neither an ensemble nor one simulation over ranks refuse several ranks
+out=$("${mpirun[@]}" -np 2 "$icedem" check "$scenario" 2>&1)
 rc=$?
-[ "$rc" -eq 2 ] || fail "run over 2 ranks: exit code $rc ($out)"
-printf '%s' "$out" | grep -q "icedem run was started as 2 MPI ranks: one simulation over several ranks (domain decomposition) is not built yet" ||
-  fail "run over 2 ranks: $out"
-[ ! -e "$work/run" ] || fail "run over 2 ranks wrote its folder"
+[ "$rc" -eq 2 ] || fail "check over 2 ranks: exit code $rc ($out)"
+printf '%s' "$out" | grep -q "icedem check was started as 2 MPI ranks: only .icedem run. and .icedem bench. run one simulation over several ranks" ||
+  fail "check over 2 ranks: $out"
+[ "$(printf '%s\n' "$out" | grep -c 'icedem: error:')" -eq 1 ] || fail "check over 2 ranks: not one message: $out"
 echo "ok: $(printf '%s' "$out" | head -c 120)..."
 # one rank under mpirun is a plain run
 "${mpirun[@]}" -np 1 "$icedem" run "$scenario" --out "$work/run1" --duration 0.01 --quiet > /dev/null ||

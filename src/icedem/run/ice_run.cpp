@@ -1,5 +1,7 @@
 #include "icedem/run/ice_run.hpp"
 
+#include "icedem/engine/decomposition.hpp"
+
 #include "icedem/core/memory.hpp"
 
 #include <fmt/format.h>
@@ -194,7 +196,9 @@ IceRun::IceRun(IceRun&& o) noexcept
       t0_(o.t0_),
       profile_(o.profile_),
       output_seconds_(o.output_seconds_),
-      loads_(std::move(o.loads_)) {}
+      loads_(std::move(o.loads_)),
+      dist_(std::move(o.dist_)),
+      writer_(o.writer_) {}
 
 IceRun::~IceRun() { close_records(); }
 
@@ -267,6 +271,35 @@ IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
   }
   run.open_records();
   return run;
+}
+
+IceRun IceRun::follow(Scenario s, const fs::path& out, bool resumed) {
+  Model m = build_model(s);
+  IceRun run(std::move(s), std::move(m), out, resumed);
+  run.writer_ = false;
+  if (resumed) {
+    const fs::path ckpt = out / "checkpoint.bin";
+    run.state_ = State::decode(load_checkpoint(ckpt, run.simulation()), ckpt.string());
+  } else {
+    run.state_.max_load.assign(run.sim().structures.size(), 0.0);
+    run.state_.interval.assign(run.sim().structures.size(), LoadInterval{});
+    run.state_.scenario_hash = scenario_hash(run.scenario_);
+  }
+  run.set_cadence();
+  return run;
+}
+
+void IceRun::decompose(Communicator& comm) {
+  dist_ = std::make_unique<DistributedSimulation>(sim(), comm);
+}
+
+void IceRun::advance() {
+  if (dist_) {
+    dist_->step();
+    dist_->update_whole(simulation());
+  } else {
+    simulation().step();
+  }
 }
 
 void IceRun::verify_completed(const fs::path& out) {
@@ -359,6 +392,7 @@ void IceRun::close_records() {
 }
 
 void IceRun::flush_records() {
+  if (!writer_) return;
   for (const auto& [f, name] : {std::pair{forces_, "forces.csv"}, {breaks_, "breaks.csv"}}) {
     errno = 0;
     check_written(f, out_ / name, std::fflush(f) == 0 && ::fsync(fileno(f)) == 0 ? 0 : -1);
@@ -374,6 +408,7 @@ void IceRun::write_forces_row() {
                  c.contacts, c.mount.active(), c.mount.u,  c.mount.v, c.mount.a};
     l = LoadInterval{};
   }
+  if (!writer_) return;
   errno = 0;
   check_written(
       forces_, out_ / "forces.csv",
@@ -382,6 +417,10 @@ void IceRun::write_forces_row() {
 }
 
 void IceRun::write_new_breaks() {
+  if (!writer_) {
+    state_.breaks_written = sim().breaks.size();
+    return;
+  }
   errno = 0;
   try {
     write_break_rows(breaks_, sim().breaks, state_.breaks_written);
@@ -394,12 +433,19 @@ void IceRun::write_new_breaks() {
 
 void IceRun::write_snapshot() {
   const std::string name = fmt::format("snapshots/snapshot_{:06d}.vtp", state_.snapshots.size());
+  if (dist_) dist_->gather_into(simulation());
+  if (!writer_) {
+    state_.snapshots.push_back({sim().time(), name});
+    return;
+  }
   write_vtp(out_ / name, sim());
   state_.snapshots.push_back({sim().time(), name});
   write_pvd(out_ / "snapshots.pvd", state_.snapshots);
 }
 
 void IceRun::checkpoint() {
+  if (dist_) dist_->gather_into(simulation());
+  if (!writer_) return;
   // the CSV files reach the disk before the checkpoint that records their lengths
   flush_records();
   state_.forces_bytes = static_cast<std::uint64_t>(std::ftell(forces_));
@@ -410,6 +456,7 @@ void IceRun::checkpoint() {
 }
 
 void IceRun::write_summary(const std::string& status, const std::string& message) {
+  if (!writer_) return;
   const double wall = state_.wall_before + seconds_since(t0_);
   nlohmann::json j;
   j["icedem_version"] = icedem::version;
@@ -604,7 +651,7 @@ nlohmann::ordered_json IceRun::profile() const {
 // the loop
 
 RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
-  if (forces_ == nullptr) throw std::logic_error("IceRun::run: the run has ended");
+  if (writer_ && forces_ == nullptr) throw std::logic_error("IceRun::run: the run has ended");
   t0_ = std::chrono::steady_clock::now();
   auto last_progress = t0_;
   if (!resumed_) {
@@ -621,10 +668,10 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
         if (stepped != clock::time_point{}) {
           output_seconds_ += std::chrono::duration<double>(before - stepped).count();
         }
-        simulation().step();
+        advance();
         stepped = clock::now();
       } else {
-        simulation().step();
+        advance();
       }
       const std::uint64_t step = sim().step_count();
       for (std::size_t k = 0; k < state_.max_load.size(); ++k) {
@@ -638,7 +685,10 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
         write_snapshot();
       }
       if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) checkpoint();
-      if (const int sig = stop ? stop() : 0; sig != 0) {
+      int sig = stop ? stop() : 0;
+      // over ranks: every rank stops at the step where any was asked to
+      if (dist_) sig = static_cast<int>(dist_->agree_max(sig));
+      if (sig != 0) {
         checkpoint();
         close_records();
         // sig < 0: asked to stop by its caller, not by a signal (an ensemble whose other run

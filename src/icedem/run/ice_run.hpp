@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -26,6 +27,9 @@
 #include "icedem/scenario/scenario.hpp"
 
 namespace icedem {
+
+class Communicator;
+class DistributedSimulation;
 
 // The files and folders a run writes into its output folder (and --force may replace), for either
 // kind of scenario.
@@ -124,6 +128,16 @@ class IceRun {
   // exactly the lengths the checkpoint recorded. Throws InputError or CheckpointError naming the
   // file that does not fit.
   static void verify_completed(const std::filesystem::path& out);
+  // A rank other than 0 of a run over several ranks: the run's model (from the checkpoint in
+  // `out` when `resumed`) and its cadence, without touching the folder (rank 0's start or
+  // resume prepares it, before this). Then decompose(), as on rank 0.
+  static IceRun follow(Scenario s, const std::filesystem::path& out, bool resumed);
+  // Over the ranks of `comm` (mpirun -np N icedem run): the simulation is cut into slabs
+  // (engine/decomposition.hpp) and every rank steps its part; rank 0 writes every file, the
+  // snapshots and checkpoints from the state gathered onto it (those of one process, which
+  // resume on any rank count); a stop is agreed by all ranks at one step. Collective: on every
+  // rank, before run().
+  void decompose(Communicator& comm);
 
   IceRun(IceRun&&) noexcept;
   IceRun& operator=(IceRun&&) = delete;
@@ -175,6 +189,7 @@ class IceRun {
  private:
   IceRun(Scenario s, Model m, std::filesystem::path out, bool resumed);
   Simulation& simulation() { return *model_.sim; }
+  void advance();  // one step, of the simulation or of this rank's part of it
   void set_cadence();
   void open_records();
   void close_records();
@@ -203,6 +218,9 @@ class IceRun {
   bool profile_ = false;
   double output_seconds_ = 0.0;             // of the profile: the loop's time outside step() [s]
   std::vector<StructureLoadSample> loads_;  // the row being written (reused)
+  // over several ranks (decompose): this rank's part, and whether it writes the files (rank 0)
+  std::unique_ptr<DistributedSimulation> dist_;
+  bool writer_ = true;
 };
 
 }  // namespace icedem

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# `mpirun -np N icedem bench`: one simulation cut into slabs over N ranks (domain decomposition,
+# engine/decomposition.hpp) ends in one process's state, bit for bit (state_hash), for 1-4 ranks
+# (oversubscribed) and 1 or 2 threads a rank: the bonded sheet, and the shortened HSVA case in
+# breaking (water, the pieces' plate added mass, the cone), with bonds breaking while timed.
+# usage: mpi_bench.sh ICEDEM MPIEXEC
+set -u
+icedem=$1 mpiexec=$2
+fail() { echo "FAIL: $*"; exit 1; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+mpirun=("$mpiexec" --oversubscribe)
+field() { python3 -c "import json,sys; print(json.load(sys.stdin)[sys.argv[1]])" "$1"; }
+
+sheet=(bench --nx 40 --ny 30 --steps 300 --warmup 0)
+want=$("$icedem" "${sheet[@]}" --threads 1 | field state_hash) || fail "one process"
+for n in 1 2 3 4; do
+  for t in 1 2; do
+    out=$("${mpirun[@]}" -np $n "$icedem" "${sheet[@]}" --threads $t) || fail "$n ranks: $out"
+    got=$(printf '%s' "$out" | field state_hash)
+    [ "$got" = "$want" ] || fail "bonded sheet over $n ranks x $t threads: $got, one process $want"
+  done
+  echo "ok: bonded sheet over $n ranks: $want"
+done
+
+cone=(bench --workload cone --start-time 0.15 --steps 1000 --warmup 0 --threads 1)
+one=$("$icedem" "${cone[@]}" 2> /dev/null) || fail "cone, one process"
+want=$(printf '%s' "$one" | field state_hash)
+[ "$(printf '%s' "$one" | field bonds_broken_while_timed)" -gt 0 ] || fail "no bond broke: $one"
+for n in 2 3; do
+  out=$("${mpirun[@]}" -np $n "$icedem" "${cone[@]}" 2> /dev/null) || fail "cone, $n ranks"
+  got=$(printf '%s' "$out" | field state_hash)
+  [ "$got" = "$want" ] || fail "cone over $n ranks: $got, one process $want"
+  [ "$(printf '%s' "$out" | field bonds_broken_while_timed)" = \
+    "$(printf '%s' "$one" | field bonds_broken_while_timed)" ] || fail "cone over $n ranks: breaks differ"
+  echo "ok: cone over $n ranks: $want"
+done
+echo PASS
