@@ -27,7 +27,7 @@ cone=(bench --workload cone --start-time 0.15 --steps 1000 --warmup 0 --threads 
 one=$("$icedem" "${cone[@]}" 2> /dev/null) || fail "cone, one process"
 want=$(printf '%s' "$one" | field state_hash)
 [ "$(printf '%s' "$one" | field bonds_broken_while_timed)" -gt 0 ] || fail "no bond broke: $one"
-for n in 2 3; do
+for n in 2 3 4; do
   out=$("${mpirun[@]}" -np $n "$icedem" "${cone[@]}" 2> /dev/null) || fail "cone, $n ranks"
   got=$(printf '%s' "$out" | field state_hash)
   [ "$got" = "$want" ] || fail "cone over $n ranks: $got, one process $want"

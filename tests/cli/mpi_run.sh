@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `mpirun -np N icedem run`: one simulation over N ranks (domain decomposition) writes the files
-# of one process: forces.csv, breaks.csv and the snapshots byte for byte, on 2 and 3 ranks
-# (oversubscribed), for the tiny cone breaking with water, the pieces' plate added mass and
+# of one process: forces.csv, breaks.csv and the snapshots byte for byte, on 2, 3 and 4
+# ranks (oversubscribed), for the tiny cone breaking with water, the pieces' plate added mass and
 # Weibull bonds; a checkpoint written by 3 ranks resumes on 2 and on one process, and one
 # written by one process on 2 ranks, as one process's resume does; a run over ranks stopped by
 # SIGTERM resumes to one process's files; bad input stops every rank with one message, exit 2.
@@ -24,7 +24,7 @@ same() {  # same FOLDER_A FOLDER_B FILES...: byte for byte
 "$icedem" run "$scenario" --out "$work/one" --duration 0.12 "${sets[@]}" > /dev/null || fail "one process"
 [ "$(wc -l < "$work/one/breaks.csv")" -gt 5 ] || fail "too few breaks to compare: $(wc -l < "$work/one/breaks.csv")"
 last=$(basename "$(ls "$work/one/snapshots/"*.vtp | tail -1)")
-for n in 2 3; do
+for n in 2 3 4; do
   "${mpirun[@]}" -np $n "$icedem" run "$scenario" --out "$work/np$n" --duration 0.12 "${sets[@]}" \
     > /dev/null || fail "$n ranks"
   same "$work/one" "$work/np$n" forces.csv breaks.csv "snapshots/$last" snapshots.pvd

@@ -46,6 +46,7 @@ void record_loads(const std::vector<Structure>& structures, Record& r) {
   for (const Structure& s : structures) {
     for (int k = 0; k < 3; ++k) r.loads.push_back(bits(s.force[k]));
     r.loads.push_back(s.contacts);
+    for (int k = 0; k < 3; ++k) r.loads.push_back(bits(s.mount.u[k]));
   }
 }
 
@@ -216,6 +217,23 @@ TEST(Decomposition, TheTinyConeBreaksAlikeOnOneToFourAndEightRanks) {
               << " breaks across ranks, " << got.moved_with_history
               << " particles changed rank with contact history\n";
   }
+}
+
+TEST(Decomposition, AConeOnSpringsMovesAlikeOnThreeRanks) {
+  // the structure's springs take the load summed from every rank's hits: the same motion
+  const std::vector<Override> ov = {{"structure.mount_mass", "20"},
+                                    {"structure.mount_frequency", "[8, 0, 0]"},
+                                    {"structure.mount_damping", "[0.02, 0, 0]"}};
+  Model m1 = build_model(load_scenario(tiny_cone, ov), 1);
+  const int steps = 6000;  // 0.093 s: the cone meets the ice after 0.06 s
+  const Record want = serial(*m1.sim, steps);
+  ASSERT_TRUE(m1.sim->structures[0].mount.active());
+  ASSERT_NE(m1.sim->structures[0].mount.u.x, 0.0);
+  Model m2 = build_model(load_scenario(tiny_cone, ov), 1);
+  const Record got = decomposed(*m2.sim, 3, steps);
+  EXPECT_EQ(got.hash, want.hash);
+  EXPECT_EQ(got.loads, want.loads);
+  expect_same_breaks(got.breaks, want.breaks);
 }
 
 TEST(Decomposition, RefusesAModelThatIsNotPrepared) {
