@@ -6,11 +6,13 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "commands.hpp"
+#include "icedem/core/memory.hpp"
 #include "icedem/core/parallel.hpp"
 #include "icedem/engine/decomposition.hpp"
 #include "icedem/generate/bench_sheet.hpp"
@@ -75,7 +77,13 @@ std::pair<double, std::uint64_t> time_steps(Simulation& sim, const BenchOpts& o)
 // timing_json that apply, with each rank's share and traffic. `extra` adds the workload's own.
 int bench_decomposed(const Simulation& whole, const BenchOpts& o, nlohmann::ordered_json extra) {
   const auto comm = mpi_communicator();
-  DistributedSimulation d(whole, *comm);
+  std::optional<DistributedSimulation> part;
+  try {
+    part.emplace(whole, *comm);
+  } catch (const TooManyRanks& e) {  // every rank alike: no rank is left waiting
+    throw InputError("", 0, "mpirun -np", e.what());
+  }
+  DistributedSimulation& d = *part;
   for (int s = 0; s < o.warmup; ++s) d.step();
   const Traffic before = d.traffic();
   const auto moves0 = d.redistributions();
@@ -95,6 +103,8 @@ int bench_decomposed(const Simulation& whole, const BenchOpts& o, nlohmann::orde
   mine["messages_sent_per_step"] = static_cast<double>(after.messages - before.messages) / steps;
   mine["collectives_per_step"] =
       static_cast<double>(after.collectives - before.collectives) / steps;
+  mine["part_bytes"] = d.local().memory_use().total();  // the rank's own stores
+  mine["peak_resident_bytes"] = peak_resident_bytes();  // with the whole model it was cut from
   const std::uint64_t hash = d.state_hash();
   const std::size_t intact = d.intact_bonds(), pairs = d.contact_pairs();
   const std::vector<std::string> ranks = mpi_gather(mine.dump());

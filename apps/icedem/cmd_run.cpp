@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "icedem/analysis/load_analysis.hpp"
+#include "icedem/engine/decomposition.hpp"
 #include "icedem/io/input_error.hpp"
 #include "icedem/run/bending_run.hpp"
 #include "icedem/run/ice_run.hpp"
@@ -141,9 +142,17 @@ int run_over_ranks(const RunOpts& o, Scenario s, const fs::path& out) {
   int failed = 0;
   std::exception_ptr error;
   if (mpi_world().rank == 0) {
+    // too many ranks for the model is bad input, found before the folder is touched
+    const IceRun::ModelCheck ranks = [](const Simulation& whole) {
+      try {
+        DistributedSimulation::check_ranks(whole, mpi_world().size);
+      } catch (const TooManyRanks& e) {
+        throw InputError("", 0, "mpirun -np", e.what());
+      }
+    };
     try {
-      run.emplace(o.resume ? IceRun::resume(std::move(s), out, o.duration > 0.0)
-                           : IceRun::start(std::move(s), out, o.force));
+      run.emplace(o.resume ? IceRun::resume(std::move(s), out, o.duration > 0.0, ranks)
+                           : IceRun::start(std::move(s), out, o.force, ranks));
     } catch (...) {
       error = std::current_exception();
       failed = 1;

@@ -125,21 +125,12 @@ DistributedSimulation::DistributedSimulation(const Simulation& whole, Communicat
   g_share_ = whole.plate_share_;
 
   // the first cuts and halo, from the whole model (every rank holds it)
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo, rmax = 0.0, lmax = 0.0;
-  for (std::size_t p = 0; p < n_global_; ++p) {
-    lo = std::min(lo, ps.x[p].x);
-    hi = std::max(hi, ps.x[p].x);
-    rmax = std::max(rmax, ps.r[p]);
-  }
-  for (std::size_t b = 0; b < bs.size(); ++b) {
-    if (bs.state[b] == BondState::intact)
-      lmax = std::max(lmax, norm(ps.x[bs.j[b]] - ps.x[bs.i[b]]));
-  }
+  const Extent e = extent_of(whole);
+  check_ranks(whole, comm_.size());
+  halo_ = e.halo;
   std::vector<std::uint64_t> hist(kBins, 0);
-  for (std::size_t p = 0; p < n_global_; ++p) ++hist[bin_of(ps.x[p].x, lo, hi)];
-  cuts_ = balanced_cuts(hist, lo, hi, comm_.size());
-  const double skin = whole.params_.skin;
-  halo_ = std::max(2.0 * rmax + skin, lmax) + skin;
+  for (std::size_t p = 0; p < n_global_; ++p) ++hist[bin_of(ps.x[p].x, e.lo, e.hi)];
+  cuts_ = balanced_cuts(hist, e.lo, e.hi, comm_.size());
 
   // this rank's particles, the bonds and pair history among them
   Incoming in;
@@ -172,6 +163,38 @@ DistributedSimulation::DistributedSimulation(const Simulation& whole, Communicat
       in.pairs.push_back({nl.pair_i[k], nl.pair_j[k], nl.xi[k]});
   }
   adopt(std::move(in));
+}
+
+DistributedSimulation::Extent DistributedSimulation::extent_of(const Simulation& whole) {
+  const ParticleStore& ps = whole.particles;
+  const BondStore& bs = whole.bonds;
+  Extent e;
+  double rmax = 0.0, lmax = 0.0;
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    e.lo = std::min(e.lo, ps.x[p].x);
+    e.hi = std::max(e.hi, ps.x[p].x);
+    rmax = std::max(rmax, ps.r[p]);
+  }
+  for (std::size_t b = 0; b < bs.size(); ++b) {
+    if (bs.state[b] == BondState::intact)
+      lmax = std::max(lmax, norm(ps.x[bs.j[b]] - ps.x[bs.i[b]]));
+  }
+  const double skin = whole.params_.skin;
+  e.halo = std::max(2.0 * rmax + skin, lmax) + skin;
+  return e;
+}
+
+void DistributedSimulation::check_ranks(const Simulation& whole, int ranks) {
+  const Extent e = extent_of(whole);
+  const double length = whole.particles.size() > 0 ? e.hi - e.lo : 0.0;
+  if (ranks > 1 && length / ranks < e.halo) {
+    const int most = std::max(1, static_cast<int>(std::floor(length / e.halo)));
+    throw TooManyRanks(fmt::format(
+        "{} ranks would cut the model's {:.4g} m along x into slabs of {:.3g} m, narrower than "
+        "the halo of {:.3g} m that each rank copies from its neighbours (the largest bond or "
+        "contact reach plus the skin): run on at most {} rank{}",
+        ranks, length, length / ranks, e.halo, most, most == 1 ? "" : "s"));
+  }
 }
 
 int DistributedSimulation::owner_of(double x) const {

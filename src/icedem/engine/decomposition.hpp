@@ -20,6 +20,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "icedem/engine/communicator.hpp"
@@ -27,6 +29,14 @@
 #include "icedem/math/union_find.hpp"
 
 namespace icedem {
+
+// Thrown (on every rank alike, before any message) when the ranks would cut the model into slabs
+// narrower than the halo: each rank would then hold more copies of its neighbours' particles
+// than particles of its own.
+class TooManyRanks : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 // What a rank sent in the steps taken so far.
 struct Traffic {
@@ -41,6 +51,10 @@ class DistributedSimulation {
   // (each builds it from the same scenario); read only here: the caller may drop it afterwards.
   // Collective.
   DistributedSimulation(const Simulation& whole, Communicator& comm);
+
+  // Throws TooManyRanks when `ranks` would cut `whole` (prepared) into slabs narrower than the
+  // halo; what the constructor checks first, for a caller that checks before it writes anything.
+  static void check_ranks(const Simulation& whole, int ranks);
 
   // Advances by one step of dt() on every rank. Collective.
   void step();
@@ -85,6 +99,10 @@ class DistributedSimulation {
   [[nodiscard]] std::size_t contact_pairs();
 
  private:
+  struct Extent {  // of a model along x, and its halo [m]
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, halo = 0.0;
+  };
+  static Extent extent_of(const Simulation& whole);
   struct ParticleRecord;
   struct BondRecord;
   struct PairRecord;

@@ -27,9 +27,10 @@ namespace {
 // The water loads of eight prisms at a time: the operations of the particle loop's prism branch,
 // both of its branches taken and chosen; f and torque are updated.
 template <bool kShares>
-[[gnu::always_inline]] inline void prism_lanes(const WaterLaw& water, const Vec3& g, const Batch& area, const Batch& r,
-                 const Batch& m, const Batch& share, const BVec& x, const BVec& v, const BVec& w,
-                 BVec& f, BVec& torque) {
+[[gnu::always_inline]] inline void prism_lanes(const WaterLaw& water, const Vec3& g,
+                                               const Batch& area, const Batch& r, const Batch& m,
+                                               const Batch& share, const BVec& x, const BVec& v,
+                                               const BVec& w, BVec& f, BVec& torque) {
   const Batch depth = water.prism_immersion(x.z);
   const auto dry = depth <= 0.0;
   const BasicWaterLoad<Batch> l = water.wet_prism_load(area, r, depth, v, w, g);

@@ -202,8 +202,9 @@ IceRun::IceRun(IceRun&& o) noexcept
 
 IceRun::~IceRun() { close_records(); }
 
-IceRun IceRun::start(Scenario s, const fs::path& out, bool force) {
+IceRun IceRun::start(Scenario s, const fs::path& out, bool force, const ModelCheck& check) {
   Model m = build_model(s);  // before touching the folder: bad geometry changes nothing
+  if (check) check(*m.sim);
   prepare_run_folder(out, force, s);
   IceRun run(std::move(s), std::move(m), out, false);
   run.state_.max_load.assign(run.sim().structures.size(), 0.0);
@@ -237,7 +238,7 @@ constexpr const char* analysis_files[] = {"peaks.csv", "psd.csv", "load.csv", "b
 
 }  // namespace
 
-IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
+IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration, const ModelCheck& check) {
   Model m = build_model(s);
   IceRun run(std::move(s), std::move(m), out, true);
   const fs::path ckpt = out / "checkpoint.bin";
@@ -256,6 +257,7 @@ IceRun IceRun::resume(Scenario s, const fs::path& out, bool new_duration) {
   }
   run.set_cadence();
   run.check_records();  // a refused resume changes nothing in the folder
+  if (check) check(run.sim());
   if (run.sim().step_count() < run.total_steps_) {
     // the run goes on: the status first, then the files it describes change
     for (const char* name : analysis_files) fs::remove(out / name);

@@ -110,7 +110,10 @@ class IceRun {
   // A new run of an ice_structure scenario into `out`: the model is built before the folder is
   // touched (bad geometry changes nothing), then the folder is prepared (see prepare_run_folder).
   // Throws InputError.
-  static IceRun start(Scenario s, const std::filesystem::path& out, bool force);
+  // `check` (may be empty) sees the model before the folder is touched, and may throw.
+  using ModelCheck = std::function<void(const Simulation&)>;
+  static IceRun start(Scenario s, const std::filesystem::path& out, bool force,
+                      const ModelCheck& check = {});
 
   // The scenario of the run in `out`, to be resumed: its scenario.resolved.toml with `overrides`
   // (run.duration, run.threads). Throws InputError when `out` holds no checkpoint of a run.
@@ -122,7 +125,8 @@ class IceRun {
   // steps left loses its earlier analysis files and its summary.json says "running" (written
   // before the new duration), so that a run killed on its way never shows the status and the
   // analysis of its shorter self beside its longer records.
-  static IceRun resume(Scenario s, const std::filesystem::path& out, bool new_duration);
+  static IceRun resume(Scenario s, const std::filesystem::path& out, bool new_duration,
+                       const ModelCheck& check = {});
   // Checks the folder of a run that says it completed as a resume would: its resolved scenario
   // against its checkpoint, the checkpoint at the run's end, and forces.csv and breaks.csv at
   // exactly the lengths the checkpoint recorded. Throws InputError or CheckpointError naming the
