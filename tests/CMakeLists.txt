@@ -261,7 +261,7 @@ if(ICEDEM_WITH_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(cli.mpi_ensemble PROPERTIES LABELS mpi)
   # `mpirun -np N icedem bench`: one simulation over the ranks, one process's bits
   add_output_test(cli.mpi_bench "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_bench.sh
-           $<TARGET_FILE:icedem> ${MPIEXEC_EXECUTABLE})
+           $<TARGET_FILE:icedem> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/cli-mpi-bench)
   set_tests_properties(cli.mpi_bench PROPERTIES LABELS mpi)
   # `mpirun -np N icedem run`: one process's files, resumes across rank counts, SIGINT, bad input
   add_output_test(cli.mpi_run "PASS$" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_run.sh

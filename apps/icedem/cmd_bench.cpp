@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -169,28 +170,37 @@ int bench_cone(const BenchOpts& o) {
                                  "there if it does not exist)",
                                  o.state));
   }
-  // over several ranks rank 0 makes a missing state and writes it; the others then read it
+  // over several ranks every rank reads the state (one process makes it); without --state every
+  // rank makes it alike
   const bool ranks = mpi_world().size > 1;
-  if (ranks && !o.state.empty()) {
-    int made_here = 0;
-    if (mpi_world().rank == 0 && !std::filesystem::exists(state)) made_here = 1;
-    if (mpi_broadcast(made_here) == 1 && mpi_world().rank != 0) {
-      mpi_barrier();  // until rank 0 has written it
-    }
+  if (ranks && !o.state.empty() && !std::filesystem::exists(state)) {
+    throw InputError("", 0, "--state",
+                     fmt::format("'{}' does not exist: over several ranks the state is read, "
+                                 "not made; make it first with one process (icedem bench "
+                                 "--workload cone --state {})",
+                                 o.state, o.state));
   }
   if (!o.state.empty() && std::filesystem::exists(state)) {
+    std::exception_ptr error;
     try {
-      (void)load_checkpoint(state, sim);
-    } catch (const CheckpointError& e) {
-      throw InputError("", 0, "--state",
-                       fmt::format("{} (delete it, and the state is made again)", e.what()));
+      try {
+        (void)load_checkpoint(state, sim);
+      } catch (const CheckpointError& e) {
+        throw InputError("", 0, "--state",
+                         fmt::format("{} (delete it, and the state is made again)", e.what()));
+      }
+      if (sim.step_count() != state_steps) {
+        throw InputError("", 0, "--state",
+                         fmt::format("{} holds the state at t = {:g} s, not at --start-time {:g} "
+                                     "s: delete it or give its time",
+                                     o.state, sim.time(), o.start_time));
+      }
+    } catch (...) {
+      error = std::current_exception();
     }
-    if (sim.step_count() != state_steps) {
-      throw InputError("", 0, "--state",
-                       fmt::format("{} holds the state at t = {:g} s, not at --start-time {:g} s: "
-                                   "delete it or give its time",
-                                   o.state, sim.time(), o.start_time));
-    }
+    // over ranks, a state one rank could not read stops them all (none is left waiting)
+    if (ranks && mpi_max(error ? 1 : 0) != 0 && !error) throw OtherRankFailed{};
+    if (error) std::rethrow_exception(error);
   } else {
     // a state that could not be kept should fail now, not after minutes of making it
     if (!o.state.empty()) {
@@ -215,7 +225,6 @@ int bench_cone(const BenchOpts& o) {
     making_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     made = true;
     if (!o.state.empty()) save_checkpoint(state, sim, "");
-    if (ranks && !o.state.empty()) mpi_barrier();  // the others wait for it
   }
   const auto broken = [&sim] { return sim.bonds.size() - sim.bonds.intact_count(); };
   const std::size_t broken0 = broken();

@@ -138,6 +138,10 @@ int run_bending(const Scenario& s, const fs::path& out, bool quiet) {
 // its folder); when it could, the others follow it (the same model, nothing written), and the
 // simulation is cut over them all. Bad input stops every rank with rank 0's message.
 int run_over_ranks(const RunOpts& o, Scenario s, const fs::path& out) {
+  if (o.profile) {
+    throw InputError("", 0, "--profile",
+                     "times the stages of one process's step: run without mpirun to profile");
+  }
   std::optional<IceRun> run;
   int failed = 0;
   std::exception_ptr error;

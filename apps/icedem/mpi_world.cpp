@@ -1,6 +1,9 @@
 #include "mpi_world.hpp"
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -130,42 +133,35 @@ class MpiCommunicator final : public Communicator {
   [[nodiscard]] int rank() const override { return world.rank; }
   [[nodiscard]] int size() const override { return world.size; }
 
+  // The bytes travel as 8-byte words (each message padded to whole words, its byte length sent
+  // beside it), so that MPI's int counts and displacements reach 16 GiB, not 2 GiB: a checkpoint's
+  // gather of several million particles onto rank 0 passes the 2 GiB.
   std::vector<Bytes> exchange(const std::vector<Bytes>& to) override {
     const auto n = static_cast<std::size_t>(world.size);
     if (to.size() != n) throw std::invalid_argument("exchange: one message per rank");
-    std::vector<int> send_counts(n), send_at(n), recv_counts(n), recv_at(n);
-    Bytes send;
-    for (std::size_t r = 0; r < n; ++r) {
-      send_counts[r] = static_cast<int>(to[r].size());
-      send_at[r] = static_cast<int>(send.size());
-      send.insert(send.end(), to[r].begin(), to[r].end());
-    }
-    MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    int total = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-      recv_at[r] = total;
-      total += recv_counts[r];
-    }
-    Bytes recv(static_cast<std::size_t>(total));
-    MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_BYTE, recv.data(),
-                  recv_counts.data(), recv_at.data(), MPI_BYTE, MPI_COMM_WORLD);
-    return split(recv, recv_counts, recv_at);
+    std::vector<std::uint64_t> send_bytes(n), recv_bytes(n);
+    for (std::size_t r = 0; r < n; ++r) send_bytes[r] = to[r].size();
+    MPI_Alltoall(send_bytes.data(), 1, MPI_UINT64_T, recv_bytes.data(), 1, MPI_UINT64_T,
+                 MPI_COMM_WORLD);
+    std::vector<int> send_words(n), send_at(n), recv_words(n), recv_at(n);
+    const std::vector<std::uint64_t> send = pack(to, send_words, send_at);
+    std::vector<std::uint64_t> recv(layout(recv_bytes, recv_words, recv_at));
+    MPI_Alltoallv(send.data(), send_words.data(), send_at.data(), MPI_UINT64_T, recv.data(),
+                  recv_words.data(), recv_at.data(), MPI_UINT64_T, MPI_COMM_WORLD);
+    return unpack(recv, recv_bytes, recv_at);
   }
 
   std::vector<Bytes> all_gather(const Bytes& mine) override {
     const auto n = static_cast<std::size_t>(world.size);
-    int count = static_cast<int>(mine.size());
-    std::vector<int> counts(n), at(n);
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    int total = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-      at[r] = total;
-      total += counts[r];
-    }
-    Bytes all(static_cast<std::size_t>(total));
-    MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE,
-                   MPI_COMM_WORLD);
-    return split(all, counts, at);
+    std::uint64_t bytes = mine.size();
+    std::vector<std::uint64_t> all_bytes(n);
+    MPI_Allgather(&bytes, 1, MPI_UINT64_T, all_bytes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
+    std::vector<int> own_words(1), own_at(1), words(n), at(n);
+    const std::vector<std::uint64_t> send = pack({mine}, own_words, own_at);
+    std::vector<std::uint64_t> all(layout(all_bytes, words, at));
+    MPI_Allgatherv(send.data(), own_words[0], MPI_UINT64_T, all.data(), words.data(), at.data(),
+                   MPI_UINT64_T, MPI_COMM_WORLD);
+    return unpack(all, all_bytes, at);
   }
 
   double max(double value) override {
@@ -175,11 +171,45 @@ class MpiCommunicator final : public Communicator {
   }
 
  private:
-  static std::vector<Bytes> split(const Bytes& all, const std::vector<int>& counts,
-                                  const std::vector<int>& at) {
-    std::vector<Bytes> out(counts.size());
-    for (std::size_t r = 0; r < counts.size(); ++r) {
-      out[r].assign(all.begin() + at[r], all.begin() + at[r] + counts[r]);
+  static int words_of(std::uint64_t bytes) {
+    const std::uint64_t w = (bytes + 7) / 8;
+    if (w > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+      throw std::length_error(fmt::format("an MPI message of {} bytes: over 16 GiB", bytes));
+    }
+    return static_cast<int>(w);
+  }
+  // Word counts and offsets for messages of these byte lengths; returns the total in words.
+  static std::size_t layout(const std::vector<std::uint64_t>& bytes, std::vector<int>& words,
+                            std::vector<int>& at) {
+    std::uint64_t total = 0;
+    for (std::size_t r = 0; r < bytes.size(); ++r) {
+      words[r] = words_of(bytes[r]);
+      if (total > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+        throw std::length_error("MPI messages over 16 GiB in all");
+      }
+      at[r] = static_cast<int>(total);
+      total += static_cast<std::uint64_t>(words[r]);
+    }
+    return static_cast<std::size_t>(total);
+  }
+  static std::vector<std::uint64_t> pack(const std::vector<Bytes>& messages,
+                                         std::vector<int>& words, std::vector<int>& at) {
+    std::vector<std::uint64_t> bytes(messages.size());
+    for (std::size_t r = 0; r < messages.size(); ++r) bytes[r] = messages[r].size();
+    std::vector<std::uint64_t> out(layout(bytes, words, at), 0);
+    for (std::size_t r = 0; r < messages.size(); ++r) {
+      if (!messages[r].empty())
+        std::memcpy(out.data() + at[r], messages[r].data(), messages[r].size());
+    }
+    return out;
+  }
+  static std::vector<Bytes> unpack(const std::vector<std::uint64_t>& all,
+                                   const std::vector<std::uint64_t>& bytes,
+                                   const std::vector<int>& at) {
+    std::vector<Bytes> out(bytes.size());
+    for (std::size_t r = 0; r < bytes.size(); ++r) {
+      out[r].resize(bytes[r]);
+      if (bytes[r] > 0) std::memcpy(out[r].data(), all.data() + at[r], bytes[r]);
     }
     return out;
   }

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # `mpirun -np N icedem bench`: one simulation cut into slabs over N ranks (domain decomposition,
-# engine/decomposition.hpp) ends in one process's state, bit for bit (state_hash), for 1-4 ranks
-# (oversubscribed) and 1 or 2 threads a rank: the bonded sheet, and the shortened HSVA case in
+# engine/decomposition.hpp) ends in one process's state, bit for bit (state_hash), for 2-4 ranks
+# (oversubscribed; -np 1 is a plain run) and 1 or 2 threads a rank: the bonded sheet, and the shortened HSVA case in
 # breaking (water, the pieces' plate added mass, the cone), with bonds breaking while timed.
-# usage: mpi_bench.sh ICEDEM MPIEXEC
+# usage: mpi_bench.sh ICEDEM MPIEXEC WORKDIR
 set -u
-icedem=$1 mpiexec=$2
+icedem=$1 mpiexec=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
@@ -35,4 +36,19 @@ for n in 2 3 4; do
     "$(printf '%s' "$one" | field bonds_broken_while_timed)" ] || fail "cone over $n ranks: breaks differ"
   echo "ok: cone over $n ranks: $want"
 done
+# the cone from a state one process made (--state): every rank reads it; a missing state over
+# ranks is refused (the state is made by one process), exit 2, one message
+"$icedem" bench --workload cone --start-time 0.15 --state "$work/state.bin" --steps 1 --threads 1 \
+  > /dev/null 2>&1 || fail "making the state"
+one=$("$icedem" "${cone[@]}" --state "$work/state.bin") || fail "cone from the state, one process"
+want=$(printf '%s' "$one" | field state_hash)
+out=$("${mpirun[@]}" -np 2 "$icedem" "${cone[@]}" --state "$work/state.bin") || fail "cone from the state, 2 ranks"
+got=$(printf '%s' "$out" | field state_hash)
+[ "$got" = "$want" ] || fail "cone from the state over 2 ranks: $got, one process $want"
+echo "ok: cone from a state file over 2 ranks: $want"
+out=$("${mpirun[@]}" -np 2 "$icedem" "${cone[@]}" --state "$work/none.bin" 2>&1)
+rc=$?
+[ "$rc" -eq 2 ] || fail "missing state over 2 ranks: exit code $rc ($out)"
+[ "$(printf '%s\n' "$out" | grep -c "icedem: error: option '--state'")" -eq 1 ] || fail "missing state: $out"
+echo "ok: $(printf '%s' "$out" | head -c 100)..."
 echo PASS

@@ -25,12 +25,14 @@ same() {  # same FOLDER_A FOLDER_B FILES...: byte for byte
 
 "$icedem" run "$scenario" --out "$work/one" --duration 0.12 "${sets[@]}" > /dev/null || fail "one process"
 [ "$(wc -l < "$work/one/breaks.csv")" -gt 5 ] || fail "too few breaks to compare: $(wc -l < "$work/one/breaks.csv")"
-last=$(basename "$(ls "$work/one/snapshots/"*.vtp | tail -1)")
+snapshots=$(cd "$work/one" && ls snapshots/*.vtp)
+[ "$(printf '%s\n' "$snapshots" | wc -l)" -gt 1 ] || fail "too few snapshots to compare"
 for n in 2 3 4; do
   "${mpirun[@]}" -np $n "$icedem" run "$scenario" --out "$work/np$n" --duration 0.12 "${sets[@]}" \
     > /dev/null || fail "$n ranks"
-  same "$work/one" "$work/np$n" forces.csv breaks.csv "snapshots/$last" snapshots.pvd
-  echo "ok: $n ranks write one process's forces.csv, breaks.csv and snapshots"
+  # shellcheck disable=SC2086
+  same "$work/one" "$work/np$n" forces.csv breaks.csv $snapshots snapshots.pvd
+  echo "ok: $n ranks write one process's forces.csv, breaks.csv and every snapshot"
 done
 
 # a run extended from 0.06 s to 0.12 s, as one process does it, against other rank counts

@@ -1,10 +1,12 @@
 // One simulation over several ranks (engine/decomposition.hpp) against one process: the same
 // bits for any rank count, with threads of this process as the ranks (ThreadWorld). The failure
 // modes of bonded DEM over MPI each have a check here: a bond across a rank boundary that breaks,
-// a particle that changes rank with live contact history, and cuts that move in mid-run.
+// a particle that changes rank with live contact history, cuts that move in mid-run, and the
+// whole state gathered onto rank 0 (what snapshots and checkpoints write) against one process's.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <set>
 #include <string>
@@ -75,8 +77,49 @@ std::set<std::uint32_t> with_history(const DistributedSimulation& d) {
   return ids;
 }
 
+// Every bit of the state one process steps: particles, bonds, contact history, structure slots,
+// plate shares, breaks (`got` gathered from the ranks, `want` one process's).
+void expect_same_state(const Simulation& got, const Simulation& want) {
+  const auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+  };
+  const ParticleStore &g = got.particles, &w = want.particles;
+  EXPECT_TRUE(same(g.x, w.x));
+  EXPECT_TRUE(same(g.v, w.v));
+  EXPECT_TRUE(same(g.w, w.w));
+  EXPECT_TRUE(same(g.q, w.q));
+  EXPECT_TRUE(same(g.f, w.f));
+  EXPECT_TRUE(same(g.torque, w.torque));
+  const BondStore &gb = got.bonds, &wb = want.bonds;
+  EXPECT_TRUE(same(gb.state, wb.state));
+  EXPECT_TRUE(same(gb.fn, wb.fn) && same(gb.fs, wb.fs) && same(gb.mn, wb.mn) && same(gb.ms, wb.ms));
+  EXPECT_EQ(got.breaks.size(), want.breaks.size());
+  EXPECT_TRUE(same(got.plate_shares(), want.plate_shares()));
+  for (std::size_t s = 0; s < want.structures.size(); ++s) {
+    const auto &a = got.structures[s].slots, &b = want.structures[s].slots;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].feature, b[k].feature) << "slot " << k;
+      EXPECT_EQ(bits(a[k].xi.x), bits(b[k].xi.x)) << "slot " << k;
+    }
+  }
+  std::size_t live = 0;
+  const NeighborList &gn = got.neighbors, &wn = want.neighbors;
+  for (std::size_t k = 0; k < wn.size(); ++k) {
+    if (wn.xi[k] == Vec3{}) continue;
+    ++live;
+    const std::uint32_t at = gn.find(wn.pair_i[k], wn.pair_j[k]);
+    ASSERT_NE(at, NeighborList::no_pair) << "pair " << wn.pair_i[k] << "-" << wn.pair_j[k];
+    EXPECT_TRUE(same(std::vector<Vec3>{gn.xi[at]}, std::vector<Vec3>{wn.xi[k]}));
+  }
+  EXPECT_GT(live, 0u);  // some contact history was compared
+}
+
 // `steps` steps of `whole` cut over `ranks` threads; rank 0's record, with the counts summed.
-Record decomposed(const Simulation& whole, int ranks, int steps) {
+// `at_end` (may be empty) is called on every rank's thread after the steps.
+using AtEnd = std::function<void(DistributedSimulation&, int rank)>;
+Record decomposed(const Simulation& whole, int ranks, int steps, const AtEnd& at_end = {}) {
   ThreadWorld world(ranks);
   std::vector<Record> records(static_cast<std::size_t>(ranks));
   std::vector<std::thread> threads;
@@ -116,6 +159,7 @@ Record decomposed(const Simulation& whole, int ranks, int steps) {
       }
       rec.hash = d.state_hash();
       rec.breaks = d.breaks();
+      if (at_end) at_end(d, r);
       rec.redistributions = d.redistributions();
       rec.cuts_moved = d.cuts() != first_cuts;
     });
@@ -204,7 +248,14 @@ TEST(Decomposition, TheTinyConeBreaksAlikeOnOneToFourAndEightRanks) {
   ASSERT_GT(want.breaks.size(), 20u);
   Model m2 = build_model(load_scenario(tiny_cone, ov), 1);
   for (const int ranks : {1, 2, 3, 4, 8}) {
-    const Record got = decomposed(*m2.sim, ranks, steps);
+    // the whole state gathered onto rank 0, as a snapshot or a checkpoint takes it (each rank
+    // gathers into a model of its own)
+    const AtEnd gather = [&](DistributedSimulation& d, int r) {
+      Model mine = build_model(load_scenario(tiny_cone, ov), 1);
+      d.gather_into(*mine.sim);
+      if (r == 0) expect_same_state(*mine.sim, *m1.sim);
+    };
+    const Record got = decomposed(*m2.sim, ranks, steps, gather);
     EXPECT_EQ(got.hash, want.hash) << ranks << " ranks";
     EXPECT_EQ(got.loads, want.loads) << ranks << " ranks";
     expect_same_breaks(got.breaks, want.breaks);

@@ -117,6 +117,9 @@ DistributedSimulation::DistributedSimulation(const Simulation& whole, Communicat
   const BondStore& bs = whole.bonds;
   g_bond_i_ = bs.i;
   g_bond_j_ = bs.j;
+  g_bond_radius_ = bs.radius;
+  g_bond_offset_ = bs.contact_offset;
+  g_bond_strength_ = bs.strength;
   g_intact_.resize(bs.size());
   for (std::size_t b = 0; b < bs.size(); ++b) g_intact_[b] = bs.state[b] == BondState::intact;
   g_cell_area_ = ps.cell_area;
@@ -259,6 +262,7 @@ void DistributedSimulation::adopt(Incoming in) {
     owner_[k] = owner_of(p.x.x);
     owned_[k] = owner_[k] == me ? 1 : 0;
   }
+  ps.release_spare_capacity();  // the stores grew by doubling
   local_.particles = std::move(ps);
   const std::vector<std::uint32_t>& ids = local_.particles.id;
   const auto local_of = [&ids](std::uint32_t id) {
@@ -269,6 +273,18 @@ void DistributedSimulation::adopt(Incoming in) {
     return static_cast<std::uint32_t>(it - ids.begin());
   };
 
+  // the broken bonds between this rank's particles, from the whole sheet's table (a migration
+  // sends intact bonds only)
+  std::vector<std::uint8_t> here(n_global_, 0);
+  for (const std::uint32_t id : ids) here[id] = 1;
+  std::vector<std::uint8_t> received(g_intact_.size(), 0);
+  for (const BondRecord& r : in.bonds) received[r.gid] = 1;
+  for (std::size_t b = 0; b < g_intact_.size(); ++b) {
+    if (g_intact_[b] || received[b] || !here[g_bond_i_[b]] || !here[g_bond_j_[b]]) continue;
+    in.bonds.push_back({static_cast<std::uint32_t>(b), g_bond_i_[b], g_bond_j_[b],
+                        BondState::broken, g_bond_radius_[b], g_bond_offset_[b],
+                        g_bond_strength_[b], 0.0, 0.0, Vec3{}, Vec3{}});
+  }
   std::sort(in.bonds.begin(), in.bonds.end(),
             [](const BondRecord& a, const BondRecord& b) { return a.gid < b.gid; });
   BondStore bs;
@@ -286,6 +302,7 @@ void DistributedSimulation::adopt(Incoming in) {
     bond_gid_.push_back(r.gid);
   }
   bs.build_adjacency(n);
+  bs.release_spare_capacity();
   local_.bonds = std::move(bs);
 
   // the list is built afresh (its own carry works on local indices, which have changed) and the
@@ -405,6 +422,20 @@ void DistributedSimulation::balance() {
 }
 
 void DistributedSimulation::redistribute() {
+  // a position that is not finite has no slab: every rank stops, as one process's rebuild does
+  std::optional<std::uint32_t> bad;
+  for (std::size_t k = 0; k < local_.particles.size() && !bad; ++k) {
+    if (owned_[k] && !is_finite(local_.particles.x[k])) bad = local_.particles.id[k];
+  }
+  if (max(bad ? 1.0 : 0.0) > 0.0) {
+    throw NonFiniteState(
+        bad ? fmt::format("non-finite position of particle {} at step {} (t = {:.6g} s): the "
+                          "time step is probably too large",
+                          *bad, local_.step_, local_.time_)
+            : fmt::format("non-finite state at step {} (t = {:.6g} s) on another rank",
+                          local_.step_, local_.time_),
+        local_.step_, bad.value_or(0));
+  }
   balance();
   const ParticleStore& ps = local_.particles;
   const std::size_t n = ps.size();
@@ -444,7 +475,7 @@ void DistributedSimulation::redistribute() {
   }
   const BondStore& bs = local_.bonds;
   for (std::size_t b = 0; b < bs.size(); ++b) {
-    if (!owned_[bs.i[b]]) continue;
+    if (!owned_[bs.i[b]] || bs.state[b] != BondState::intact) continue;
     const BondRecord rec{bond_gid_[b],   ps.id[bs.i[b]], ps.id[bs.j[b]],
                          bs.state[b],    bs.radius[b],   bs.contact_offset[b],
                          bs.strength[b], bs.fn[b],       bs.mn[b],
@@ -690,10 +721,11 @@ void DistributedSimulation::gather_into(Simulation& whole) {
   }
   const BondStore& bs = local_.bonds;
   std::uint64_t bonds = 0;
-  for (std::size_t b = 0; b < bs.size(); ++b) bonds += owned_[bs.i[b]];
+  for (std::size_t b = 0; b < bs.size(); ++b)
+    bonds += owned_[bs.i[b]] && bs.state[b] == BondState::intact ? 1 : 0;
   w.put(bonds);
   for (std::size_t b = 0; b < bs.size(); ++b) {
-    if (!owned_[bs.i[b]]) continue;
+    if (!owned_[bs.i[b]] || bs.state[b] != BondState::intact) continue;
     w.put(BondRecord{bond_gid_[b], ps.id[bs.i[b]], ps.id[bs.j[b]], bs.state[b], bs.radius[b],
                      bs.contact_offset[b], bs.strength[b], bs.fn[b], bs.mn[b], bs.fs[b], bs.ms[b]});
   }
@@ -733,12 +765,18 @@ void DistributedSimulation::gather_into(Simulation& whole) {
       wb.fs[r.gid] = r.fs;
       wb.mn[r.gid] = r.mn;
       wb.ms[r.gid] = r.ms;
-      // a broken bond's output slots hold zeros (the particles' gather adds them unread)
-      if (r.state == BondState::broken)
-        wb.force_i[r.gid] = wb.moment_i[r.gid] = wb.moment_j[r.gid] = Vec3{};
     }
     const auto nq = rd.get<std::uint64_t>();
     for (std::uint64_t k = 0; k < nq; ++k) pairs.push_back(rd.get<PairRecord>());
+  }
+  // every bond broken so far, as one process leaves it: no elastic state, output slots of zeros
+  // (the particles' gather adds them unread)
+  for (std::size_t b = 0; b < g_intact_.size(); ++b) {
+    if (g_intact_[b]) continue;
+    wb.state[b] = BondState::broken;
+    wb.fn[b] = wb.mn[b] = 0.0;
+    wb.fs[b] = wb.ms[b] = Vec3{};
+    wb.force_i[b] = wb.moment_i[b] = wb.moment_j[b] = Vec3{};
   }
   // the contact list afresh at these positions, with the gathered history
   whole.neighbors.start.clear();
@@ -752,6 +790,15 @@ void DistributedSimulation::gather_into(Simulation& whole) {
     if (k != NeighborList::no_pair) wn.xi[k] = p.xi;
   }
   if (shares_) whole.plate_share_ = g_share_;
+}
+
+int DistributedSimulation::agree_stop(int value) {
+  // one maximum: a signal counts above any negative reason, which counts above none
+  constexpr double reasons = 1 << 20;
+  const double code = value > 0 ? reasons + value : value < 0 ? -value : 0.0;
+  const double agreed = max(code);
+  if (agreed >= reasons) return static_cast<int>(agreed - reasons);
+  return -static_cast<int>(agreed);
 }
 
 std::uint64_t DistributedSimulation::state_hash() {

@@ -49,7 +49,7 @@ class DistributedSimulation {
  public:
   // `whole`: the prepared model with particle ids 0..n-1 in store order, the same on every rank
   // (each builds it from the same scenario); read only here: the caller may drop it afterwards.
-  // Collective.
+  // Sends nothing: every rank cuts the same model alike.
   DistributedSimulation(const Simulation& whole, Communicator& comm);
 
   // Throws TooManyRanks when `ranks` would cut `whole` (prepared) into slabs narrower than the
@@ -89,8 +89,9 @@ class DistributedSimulation {
   // here, for a snapshot or a checkpoint (which are then those of one process and resume on any
   // rank count). Elsewhere `whole` gets update_whole's only. Collective.
   void gather_into(Simulation& whole);
-  // The largest of every rank's value (a stop signal all ranks agree on). Collective.
-  double agree_max(double value) { return max(value); }
+  // A stop all ranks agree on: the largest positive value (a signal) of any rank, else the most
+  // negative (a caller's own reason), else 0. Collective.
+  int agree_stop(int value);
 
   // Collective: Simulation::state_hash of the whole state; intact bonds and contact-list pairs
   // of the whole sheet.
@@ -141,6 +142,10 @@ class DistributedSimulation {
   bool shares_ = false;
   std::vector<std::uint32_t> g_bond_i_, g_bond_j_;
   std::vector<std::uint8_t> g_intact_;
+  // and every bond's static data: a broken bond is not sent when particles migrate (its ends may
+  // lie further apart than the halo) but made again, with its contact offset, on every rank that
+  // holds both its ends
+  std::vector<double> g_bond_radius_, g_bond_offset_, g_bond_strength_;
   std::vector<double> g_cell_area_;
   std::vector<double> g_share_;  // each particle's share (by id)
   UnionFind pieces_{0};

@@ -283,7 +283,21 @@ double Simulation::kick_drift() {
       add_masked(ps.v[p], (ps.f[p] * ps.inv_m[p] + g) * h, ps.held[p], dof::tx);
       add_masked(ps.w[p], ps.torque[p] * (ps.inv_i[p] * h), ps.held[p], dof::rx);
       ps.x[p] += ps.v[p] * dt;
+#if defined(__AVX512F__)
+      // a small rotation as the batches take it (the particle in every lane): its bits do not
+      // depend on the particles beside it in its block, as a rank's part of a decomposed run needs
+      const BVec phi = splat<Batch>(ps.w[p]) * dt;
+      if (xsimd::all(norm2(phi) < kSmallRotation2)) {
+        const Quat& q0 = ps.q[p];
+        const BQuat q = normalized(quat_from_small_rotation_vector(phi) *
+                                   BQuat{Batch(q0.w), Batch(q0.x), Batch(q0.y), Batch(q0.z)});
+        ps.q[p] = {q.w.get(0), q.x.get(0), q.y.get(0), q.z.get(0)};
+      } else {
+        ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
+      }
+#else
       ps.q[p] = normalized(quat_from_rotation_vector(ps.w[p] * dt) * ps.q[p]);
+#endif
       if (tracked) worst = std::max(worst, fused_norm2(ps.x[p] - built[p]));
     }
   }

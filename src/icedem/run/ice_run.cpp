@@ -689,7 +689,7 @@ RunOutcome IceRun::run(const Progress& progress, const StopCheck& stop) {
       if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) checkpoint();
       int sig = stop ? stop() : 0;
       // over ranks: every rank stops at the step where any was asked to
-      if (dist_) sig = static_cast<int>(dist_->agree_max(sig));
+      if (dist_) sig = dist_->agree_stop(sig);
       if (sig != 0) {
         checkpoint();
         close_records();
