@@ -8,11 +8,8 @@
 set -u
 icedem=$1 mpiexec=$2 scenario=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*"; exit 1; }
-# mpirun as root (a container, CI) and on one machine with more ranks than cores
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-# a leak checker sees MPI's own allocations at its exit
-export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+# shellcheck source=mpi_env.sh
+source "$(dirname "$0")/mpi_env.sh"
 mpirun=("$mpiexec" --oversubscribe)
 opts=(--duration 0.1 --set bond.strength_distribution=weibull --set bond.weibull_modulus=5)
 

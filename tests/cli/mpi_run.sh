@@ -11,9 +11,8 @@
 set -u
 icedem=$1 mpiexec=$2 scenario=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*"; exit 1; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+# shellcheck source=mpi_env.sh
+source "$(dirname "$0")/mpi_env.sh"
 mpirun=("$mpiexec" --oversubscribe)
 sets=(--set 'ice.mass_model="solid"' --set water.plate_added_mass=true
       --set water.plate_added_mass_per_piece=true --set 'bond.strength_distribution="weibull"'

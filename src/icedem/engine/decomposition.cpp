@@ -80,6 +80,16 @@ std::vector<double> balanced_cuts(const std::vector<std::uint64_t>& hist, double
   return cuts;
 }
 
+// Appends particle k's contact slots of every structure to `out`.
+void append_slots(const std::vector<Structure>& structures, std::size_t k,
+                  std::vector<WallSlot>& out) {
+  for (const Structure& s : structures) {
+    const auto kh = static_cast<std::size_t>(s.max_hits());
+    out.insert(out.end(), s.slots.begin() + static_cast<std::ptrdiff_t>(k * kh),
+               s.slots.begin() + static_cast<std::ptrdiff_t>((k + 1) * kh));
+  }
+}
+
 std::vector<int> intersection(const std::vector<int>& a, const std::vector<int>& b) {
   std::vector<int> both;
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
@@ -87,6 +97,51 @@ std::vector<int> intersection(const std::vector<int>& a, const std::vector<int>&
 }
 
 }  // namespace
+
+DistributedSimulation::ParticleRecord DistributedSimulation::record_of(const Simulation& sim,
+                                                                       std::size_t k) {
+  const ParticleStore& ps = sim.particles;
+  const bool fa = sim.applied_force.size() == ps.size(),
+             ta = sim.applied_torque.size() == ps.size();
+  return {ps.x[k],
+          ps.v[k],
+          ps.w[k],
+          ps.f[k],
+          ps.torque[k],
+          ps.x0[k],
+          fa ? sim.applied_force[k] : Vec3{},
+          ta ? sim.applied_torque[k] : Vec3{},
+          ps.q[k],
+          ps.r[k],
+          ps.inv_m[k],
+          ps.inv_i[k],
+          ps.m[k],
+          ps.cell_area[k],
+          ps.id[k],
+          ps.held[k]};
+}
+
+DistributedSimulation::BondRecord DistributedSimulation::bond_record(const Simulation& sim,
+                                                                     std::size_t b,
+                                                                     std::uint32_t gid) {
+  const BondStore& bs = sim.bonds;
+  const ParticleStore& ps = sim.particles;
+  return {gid,
+          ps.id[bs.i[b]],
+          ps.id[bs.j[b]],
+          bs.state[b],
+          bs.radius[b],
+          bs.contact_offset[b],
+          bs.strength[b],
+          bs.fn[b],
+          bs.mn[b],
+          bs.fs[b],
+          bs.ms[b]};
+}
+
+bool DistributedSimulation::pair_less(const PairRecord& a, const PairRecord& b) {
+  return a.i != b.i ? a.i < b.i : a.j < b.j;
+}
 
 DistributedSimulation::DistributedSimulation(const Simulation& whole, Communicator& comm)
     : comm_(comm), local_(whole.params()) {
@@ -143,22 +198,12 @@ DistributedSimulation::DistributedSimulation(const Simulation& whole, Communicat
     const std::vector<int> d = destinations(ps.x[p].x);
     if (!std::binary_search(d.begin(), d.end(), me)) continue;
     here[p] = 1;
-    in.particles.push_back(
-        {ps.x[p], ps.v[p], ps.w[p], ps.f[p], ps.torque[p], ps.x0[p],
-         whole.applied_force.size() == n_global_ ? whole.applied_force[p] : Vec3{},
-         whole.applied_torque.size() == n_global_ ? whole.applied_torque[p] : Vec3{}, ps.q[p],
-         ps.r[p], ps.inv_m[p], ps.inv_i[p], ps.m[p], ps.cell_area[p], ps.id[p], ps.held[p]});
-    for (const Structure& s : whole.structures) {
-      const auto k = static_cast<std::size_t>(s.max_hits());
-      in.slots.insert(in.slots.end(), s.slots.begin() + static_cast<std::ptrdiff_t>(p * k),
-                      s.slots.begin() + static_cast<std::ptrdiff_t>((p + 1) * k));
-    }
+    in.particles.push_back(record_of(whole, p));
+    append_slots(whole.structures, p, in.slots);
   }
   for (std::size_t b = 0; b < bs.size(); ++b) {
     if (!here[bs.i[b]] || !here[bs.j[b]]) continue;
-    in.bonds.push_back({static_cast<std::uint32_t>(b), bs.i[b], bs.j[b], bs.state[b], bs.radius[b],
-                        bs.contact_offset[b], bs.strength[b], bs.fn[b], bs.mn[b], bs.fs[b],
-                        bs.ms[b]});
+    in.bonds.push_back(bond_record(whole, b, static_cast<std::uint32_t>(b)));
   }
   const NeighborList& nl = whole.neighbors;
   for (std::size_t k = 0; k < nl.size(); ++k) {
@@ -231,7 +276,7 @@ void DistributedSimulation::adopt(Incoming in) {
   local_.applied_torque.clear();
   for (Structure& s : local_.structures) s.slots.clear();
   owned_.assign(n, 0);
-  owner_.assign(n, 0);
+  std::vector<int> owner(n, 0);
   const int me = comm_.rank();
   for (std::size_t k = 0; k < n; ++k) {
     const ParticleRecord& p = in.particles[order[k]];
@@ -259,8 +304,8 @@ void DistributedSimulation::adopt(Incoming in) {
                      in.slots.begin() + static_cast<std::ptrdiff_t>(at + kh));
       at += kh;
     }
-    owner_[k] = owner_of(p.x.x);
-    owned_[k] = owner_[k] == me ? 1 : 0;
+    owner[k] = owner_of(p.x.x);
+    owned_[k] = owner[k] == me ? 1 : 0;
   }
   ps.release_spare_capacity();  // the stores grew by doubling
   local_.particles = std::move(ps);
@@ -310,15 +355,11 @@ void DistributedSimulation::adopt(Incoming in) {
   NeighborList& nl = local_.neighbors;
   nl.start.clear();
   local_.rebuild_neighbors();
-  std::sort(in.pairs.begin(), in.pairs.end(), [](const PairRecord& a, const PairRecord& b) {
-    return a.i != b.i ? a.i < b.i : a.j < b.j;
-  });
+  std::sort(in.pairs.begin(), in.pairs.end(), pair_less);
   for (std::size_t k = 0; k < nl.size(); ++k) {
     const std::uint32_t i = ids[nl.pair_i[k]], j = ids[nl.pair_j[k]];
-    const auto it = std::lower_bound(in.pairs.begin(), in.pairs.end(), PairRecord{i, j, {}},
-                                     [](const PairRecord& a, const PairRecord& b) {
-                                       return a.i != b.i ? a.i < b.i : a.j < b.j;
-                                     });
+    const auto it =
+        std::lower_bound(in.pairs.begin(), in.pairs.end(), PairRecord{i, j, {}}, pair_less);
     nl.xi[k] = it != in.pairs.end() && it->i == i && it->j == j ? it->xi : Vec3{};
   }
 
@@ -347,7 +388,7 @@ void DistributedSimulation::adopt(Incoming in) {
         if (r != me) send_[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(k));
       }
     } else {
-      recv_[static_cast<std::size_t>(owner_[k])].push_back(static_cast<std::uint32_t>(k));
+      recv_[static_cast<std::size_t>(owner[k])].push_back(static_cast<std::uint32_t>(k));
     }
   }
 }
@@ -444,42 +485,19 @@ void DistributedSimulation::redistribute() {
   for (std::size_t k = 0; k < n; ++k) dest[k] = destinations(ps.x[k].x);
 
   std::vector<Incoming> out(ranks);
-  std::vector<std::size_t> first_slot(local_.structures.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
     if (!owned_[k]) continue;
-    const ParticleRecord rec{ps.x[k],
-                             ps.v[k],
-                             ps.w[k],
-                             ps.f[k],
-                             ps.torque[k],
-                             ps.x0[k],
-                             applied_ ? local_.applied_force[k] : Vec3{},
-                             applied_ ? local_.applied_torque[k] : Vec3{},
-                             ps.q[k],
-                             ps.r[k],
-                             ps.inv_m[k],
-                             ps.inv_i[k],
-                             ps.m[k],
-                             ps.cell_area[k],
-                             ps.id[k],
-                             ps.held[k]};
+    const ParticleRecord rec = record_of(local_, k);
     for (const int r : dest[k]) {
       Incoming& o = out[static_cast<std::size_t>(r)];
       o.particles.push_back(rec);
-      for (const Structure& s : local_.structures) {
-        const auto kh = static_cast<std::size_t>(s.max_hits());
-        o.slots.insert(o.slots.end(), s.slots.begin() + static_cast<std::ptrdiff_t>(k * kh),
-                       s.slots.begin() + static_cast<std::ptrdiff_t>((k + 1) * kh));
-      }
+      append_slots(local_.structures, k, o.slots);
     }
   }
   const BondStore& bs = local_.bonds;
   for (std::size_t b = 0; b < bs.size(); ++b) {
     if (!owned_[bs.i[b]] || bs.state[b] != BondState::intact) continue;
-    const BondRecord rec{bond_gid_[b],   ps.id[bs.i[b]], ps.id[bs.j[b]],
-                         bs.state[b],    bs.radius[b],   bs.contact_offset[b],
-                         bs.strength[b], bs.fn[b],       bs.mn[b],
-                         bs.fs[b],       bs.ms[b]};
+    const BondRecord rec = bond_record(local_, b, bond_gid_[b]);
     for (const int r : intersection(dest[bs.i[b]], dest[bs.j[b]]))
       out[static_cast<std::size_t>(r)].bonds.push_back(rec);
   }
@@ -726,8 +744,7 @@ void DistributedSimulation::gather_into(Simulation& whole) {
   w.put(bonds);
   for (std::size_t b = 0; b < bs.size(); ++b) {
     if (!owned_[bs.i[b]] || bs.state[b] != BondState::intact) continue;
-    w.put(BondRecord{bond_gid_[b], ps.id[bs.i[b]], ps.id[bs.j[b]], bs.state[b], bs.radius[b],
-                     bs.contact_offset[b], bs.strength[b], bs.fn[b], bs.mn[b], bs.fs[b], bs.ms[b]});
+    w.put(bond_record(local_, b, bond_gid_[b]));
   }
   const NeighborList& nl = local_.neighbors;
   std::vector<PairRecord> pairs;
@@ -781,9 +798,7 @@ void DistributedSimulation::gather_into(Simulation& whole) {
   // the contact list afresh at these positions, with the gathered history
   whole.neighbors.start.clear();
   whole.rebuild_neighbors();
-  std::sort(pairs.begin(), pairs.end(), [](const PairRecord& a, const PairRecord& b) {
-    return a.i != b.i ? a.i < b.i : a.j < b.j;
-  });
+  std::sort(pairs.begin(), pairs.end(), pair_less);
   NeighborList& wn = whole.neighbors;
   for (const PairRecord& p : pairs) {
     const std::uint32_t k = wn.find(p.i, p.j);
@@ -828,11 +843,7 @@ std::uint64_t DistributedSimulation::state_hash() {
   return h.h;
 }
 
-std::size_t DistributedSimulation::intact_bonds() {
-  std::uint64_t mine = 0;
-  const BondStore& bs = local_.bonds;
-  for (std::size_t b = 0; b < bs.size(); ++b)
-    mine += bs.state[b] == BondState::intact && owned_[bs.i[b]] ? 1 : 0;
+std::uint64_t DistributedSimulation::sum(std::uint64_t mine) {
   Bytes m;
   ByteWriter(m).put(mine);
   std::uint64_t total = 0;
@@ -840,15 +851,19 @@ std::size_t DistributedSimulation::intact_bonds() {
   return total;
 }
 
+std::size_t DistributedSimulation::intact_bonds() {
+  std::uint64_t mine = 0;
+  const BondStore& bs = local_.bonds;
+  for (std::size_t b = 0; b < bs.size(); ++b)
+    mine += bs.state[b] == BondState::intact && owned_[bs.i[b]] ? 1 : 0;
+  return sum(mine);
+}
+
 std::size_t DistributedSimulation::contact_pairs() {
   std::uint64_t mine = 0;
   const NeighborList& nl = local_.neighbors;
   for (std::size_t k = 0; k < nl.size(); ++k) mine += owned_[nl.pair_i[k]] ? 1 : 0;
-  Bytes m;
-  ByteWriter(m).put(mine);
-  std::uint64_t total = 0;
-  for (const Bytes& b : all_gather(m)) total += ByteReader(b).get<std::uint64_t>();
-  return total;
+  return sum(mine);
 }
 
 }  // namespace icedem

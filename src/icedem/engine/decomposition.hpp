@@ -109,6 +109,10 @@ class DistributedSimulation {
   struct PairRecord;
   struct Incoming;
 
+  static ParticleRecord record_of(const Simulation& sim, std::size_t k);
+  static BondRecord bond_record(const Simulation& sim, std::size_t b, std::uint32_t gid);
+  static bool pair_less(const PairRecord& a, const PairRecord& b);
+  std::uint64_t sum(std::uint64_t mine);  // over the ranks; collective
   [[nodiscard]] std::vector<int> destinations(double x) const;
   [[nodiscard]] int owner_of(double x) const;
   // New cuts from the owned particles' counts, and the halo; collective.
@@ -130,7 +134,6 @@ class DistributedSimulation {
   bool applied_ = false;                 // the model has constant applied loads per particle
   std::size_t slot_width_ = 0;           // structure contact slots per particle, all structures
   std::vector<std::uint8_t> owned_;      // per local particle
-  std::vector<int> owner_;               // per local particle: its rank
   std::vector<std::uint32_t> bond_gid_;  // per local bond: its global index
   std::vector<std::vector<std::uint32_t>> send_, recv_;  // ghost lists by rank (local indices)
   std::vector<double> cuts_;
